@@ -1,0 +1,221 @@
+"""The ``centipede`` command: parse, build the config, call the library.
+
+Every error a user can cause prints one line naming the field and its allowed range and
+exits with status 2; nothing else is printed to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .config import VARIANTS, ConfigError, load_toml, resolve
+
+EXIT_USAGE = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage dump) and exit status 2."""
+
+    def error(self, message: str):  # noqa: D401 - argparse API
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+class UsageError(Exception):
+    """A problem with the command line that is not a config field."""
+
+
+def _leg_length(text: str):
+    parts = [p.strip() for p in text.split(",")]
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise ConfigError("body.leg_length", "must be a number or comma-separated numbers "
+                          f"(one per segment, tail to head), each in [0.5, 12]; got {text!r}")
+    return values[0] if len(values) == 1 else values
+
+
+def _number(field: str, cast):
+    def parse(text: str):
+        try:
+            return cast(text)
+        except ValueError:
+            kind = "an integer" if cast is int else "a number"
+            raise ConfigError(field, f"must be {kind}, got {text!r}") from None
+    return parse
+
+
+def add_config_flags(p: argparse.ArgumentParser, *, run_flags: bool = True) -> None:
+    """The flags that build a RunConfig (shared by run, view and export-mjcf)."""
+    g = p.add_argument_group("model and run (override --config)")
+    g.add_argument("--config", metavar="FILE.toml",
+                   help="TOML file setting any parameter of SPEC §2-4 (tables body, "
+                        "controller, scenario, sim, physics); flags override it")
+    g.add_argument("--scenario", choices=("walk", "climb"),
+                   help="environment: flat plane (walk, default) or square pole (climb)")
+    g.add_argument("--incline", type=str, metavar="DEG",
+                   help="climb: pole angle above the horizontal, 0-93 (default 90)")
+    g.add_argument("--leg-length", type=str, metavar="L[,L...]",
+                   help="leg length (hip to foot), one number or one per segment tail to "
+                        "head, each 0.5-12 (default 3)")
+    g.add_argument("--segments", type=str, metavar="N", help="trunk segments, 3-64 (default 12)")
+    g.add_argument("--trunk-mass", type=str, metavar="M",
+                   help="mass of one trunk segment, 0.01-10 (default 0.3)")
+    if run_flags:
+        g.add_argument("--variant", type=str, metavar="{A,C,A+C}",
+                       help="leg-phase feedback: angle detector (A), contraction detector "
+                            "(C) or both (A+C, default)")
+        g.add_argument("--beta", type=str, metavar="B",
+                       help="brain speed signal (contraction amplitude), 0-10 (default 2)")
+        g.add_argument("--duration", type=str, metavar="S",
+                       help="simulated seconds, 0.02-10000 (default 100)")
+        g.add_argument("--seed", type=str, metavar="K",
+                       help="seed of the initial leg phases, integer >= 0 (default 0)")
+
+
+def config_from_args(args: argparse.Namespace):
+    base = load_toml(args.config) if getattr(args, "config", None) else {}
+    flat = {
+        "scenario": args.scenario,
+        "incline": _number("scenario.incline", float)(args.incline) if args.incline else None,
+        "leg_length": _leg_length(args.leg_length) if args.leg_length else None,
+        "segments": _number("body.segments", int)(args.segments) if args.segments else None,
+        "trunk_mass": (_number("body.trunk_mass", float)(args.trunk_mass)
+                       if args.trunk_mass else None),
+    }
+    if hasattr(args, "variant"):
+        if args.variant is not None and args.variant not in VARIANTS:
+            raise ConfigError("controller.variant", f"must be one of {', '.join(VARIANTS)}; "
+                              f"got {args.variant!r}")
+        flat.update(
+            variant=args.variant,
+            beta=_number("controller.beta", float)(args.beta) if args.beta else None,
+            duration=_number("sim.duration", float)(args.duration) if args.duration else None,
+            seed=_number("sim.seed", int)(args.seed) if args.seed else None,
+        )
+    return resolve(base, **flat)
+
+
+def _default_out(cfg) -> Path:
+    c = cfg.controller
+    return Path("runs") / (f"{cfg.scenario.name}_{c.variant.replace('+', '')}_beta{c.beta:g}"
+                           f"_seed{cfg.sim.seed}")
+
+
+def _print_summary(s: dict, cfg, wrote: list[Path]) -> None:
+    from .classify import DESCRIPTIONS
+    legs = cfg.body.leg_length
+    leg_txt = f"{legs:g}" if isinstance(legs, float) else ",".join(f"{x:g}" for x in legs)
+    head = (f"{cfg.scenario.name}"
+            + (f" (incline {cfg.scenario.incline:g} deg)" if cfg.scenario.climbing else "")
+            + f", variant {cfg.controller.variant}, beta {cfg.controller.beta:g}, "
+              f"{cfg.body.segments} segments, leg {leg_txt}, {cfg.sim.duration:g} s, "
+              f"seed {cfg.sim.seed}")
+    print(head)
+
+    def f(x, fmt):
+        return "-" if x is None else format(x, fmt)
+
+    rows = [("status", s["status"] + (f" ({s['reason']})" if s.get("reason") else ""))]
+    if s["pattern"]:
+        rows.append(("pattern", f"{s['pattern']}  ({DESCRIPTIONS[s['pattern']]})"))
+    rows += [
+        ("distance", f"{f(s['distance'], '.2f')} units"
+         + (f"  ({s['speed']:.3f} units/s)" if s.get("speed") is not None else "")),
+        ("height gain", f"{f(s['height_gain'], '.2f')} units"),
+        ("IPD", f"{f(s['ipd_mean'], '+.3f')} ± {f(s['ipd_std'], '.3f')} rad"),
+        ("CPD", f"{f(s['cpd_mean'], '+.3f')} ± {f(s['cpd_std'], '.3f')} rad"),
+        ("undulation", f"{f(s['undulation_mean'], '.2f')} deg"),
+        ("segment length std", f(s["segment_length_std"], ".4f")),
+        ("physics dt", f"{s['physics_dt']:g} s; wall {s['wall_s']:.2f} s "
+                       f"({s['simulated'] / max(s['wall_s'], 1e-9):.0f}x real time)"),
+    ]
+    for k, v in rows:
+        print(f"  {k:<19s} {v}")
+    if wrote:
+        print(f"  wrote {wrote[0].parent}/: " + " ".join(p.name for p in wrote))
+
+
+def cmd_run(args) -> int:
+    from . import plots, results
+    from .sim import run
+    cfg = config_from_args(args)
+    out = Path(args.out) if args.out else (None if args.json else _default_out(cfg))
+    res = run(cfg)
+    wrote: list[Path] = []
+    if out is not None:
+        wrote = results.save_run(out, cfg, res.summary, res.timeseries)
+        if res.summary["simulated"] > 0:
+            wrote += plots.run_figures(res.timeseries, out, title=_title(cfg, res.summary))
+    if args.json:
+        print(json.dumps(res.summary))
+    else:
+        _print_summary(res.summary, cfg, wrote)
+    return 0
+
+
+def _title(cfg, s) -> str:
+    return (f"{cfg.scenario.name}, {cfg.controller.variant}, beta {cfg.controller.beta:g}, "
+            f"seed {cfg.sim.seed}: {s['pattern'] or s['status']}")
+
+
+def cmd_export_mjcf(args) -> int:
+    from .model import build_spec
+    cfg = config_from_args(args)
+    spec = build_spec(cfg)
+    path = Path(args.file)
+    try:
+        path.write_text(spec.to_xml())
+    except OSError as exc:
+        raise UsageError(f"FILE: cannot write {path}: {exc.strerror}") from None
+    print(f"wrote {path} (timestep {cfg.physics.timestep:g} s; "
+          f"python -m mujoco.viewer --mjcf={path})")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="centipede", description="Decentralised centipede locomotion on MuJoCo "
+                "(Norstein et al.): run, look at and sweep the walking and climbing "
+                "creature.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    r = sub.add_parser("run", help="simulate one evaluation and summarise it",
+                       description="Simulate one evaluation (default: walk, 12 segments, leg "
+                       "3, A+C, beta 2, 100 s, seed 0), print its summary and write "
+                       "summary.json, timeseries.npz, config.toml and figures.")
+    add_config_flags(r)
+    r.add_argument("--out", metavar="DIR", help="output folder (default: runs/<scenario>_"
+                   "<variant>_beta<beta>_seed<seed>; none with --json unless given)")
+    r.add_argument("--json", action="store_true",
+                   help="print only the summary as one JSON object on stdout")
+    r.set_defaults(func=cmd_run)
+
+    e = sub.add_parser("export-mjcf", help="write the model as MJCF XML",
+                       description="Write the compiled model (creature and environment, "
+                       "physics options included) as MJCF, for python -m mujoco.viewer.")
+    e.add_argument("file", metavar="FILE.xml", help="path of the XML file to write")
+    add_config_flags(e, run_flags=False)
+    e.set_defaults(func=cmd_export_mjcf)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        print(f"centipede {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except UsageError as exc:
+        print(f"centipede {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"centipede {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

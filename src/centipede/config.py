@@ -1,0 +1,455 @@
+"""Validated, frozen run configuration: body, controller, scenario, simulation, physics.
+
+Every parameter of SPEC §2-4 lives here with its default and unit. Lengths and masses are
+in the paper's (Unity) units, angles in degrees, times in seconds. Each dataclass validates
+on construction and raises :class:`ConfigError` naming the dotted field and its allowed
+range, so that the CLI can print one line and exit 2.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, Mapping
+
+from .names import TRUNK_JOINTS
+
+VARIANTS = ("A", "C", "A+C")
+SCENARIOS = ("walk", "climb")
+INTEGRATORS = ("discrete", "implicitfast", "implicit", "euler")
+SOLVERS = ("Newton", "CG", "PGS")
+CONES = ("elliptic", "pyramidal")
+
+
+class ConfigError(ValueError):
+    """A configuration value is out of range or malformed; ``field`` names it (dotted)."""
+
+    def __init__(self, field_name: str, message: str):
+        self.field = field_name
+        super().__init__(f"{field_name}: {message}")
+
+
+def _num(name: str, value: Any, lo: float | None = None, hi: float | None = None, *,
+         lo_open: bool = False, integer: bool = False) -> float | int:
+    """Check that ``value`` is a finite number in the range; return it as float or int."""
+    want = _describe(lo, hi, lo_open, integer)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(name, f"must be {want}, got {value!r}")
+    if not math.isfinite(value) or (integer and not float(value).is_integer()):
+        raise ConfigError(name, f"must be {want}, got {value!r}")
+    if (lo is not None and (value < lo or (lo_open and value == lo))) or \
+            (hi is not None and value > hi):
+        raise ConfigError(name, f"must be {want}, got {value!r}")
+    return int(value) if integer else float(value)
+
+
+def _describe(lo, hi, lo_open, integer) -> str:
+    kind = "an integer" if integer else "a number"
+    if lo is not None and hi is not None:
+        return f"{kind} in {'(' if lo_open else '['}{lo:g}, {hi:g}]"
+    if lo is not None:
+        return f"{kind} {'>' if lo_open else '>='} {lo:g}"
+    return kind
+
+
+def _choice(name: str, value: Any, allowed: tuple[str, ...]) -> str:
+    if value not in allowed:
+        raise ConfigError(name, f"must be one of {', '.join(allowed)}; got {value!r}")
+    return value
+
+
+def _set(obj, name, value):
+    object.__setattr__(obj, name, value)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Connection:
+    """One of SPEC §2's five spring-damper categories (PhysX drive values).
+
+    linear_k: force per unit length; linear_d: force per unit speed;
+    rot_k: torque per radian; rot_d: torque per rad/s. How each category maps onto MJCF
+    elements is documented in ``model.py`` and the README's design notes.
+    """
+
+    linear_k: float
+    linear_d: float
+    rot_k: float
+    rot_d: float
+
+    def validate(self, prefix: str) -> None:
+        for f in fields(self):
+            _set(self, f.name, _num(f"{prefix}.{f.name}", getattr(self, f.name), 0, 1e7))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Body:
+    """The centipede's morphology (defaults: the paper's Experiment 1 body with leg 3).
+
+    segments: number of trunk segments N, tail (0) to head (N-1); 3-64.
+    leg_length: hip-to-foot length L, one number or one per segment tail to head; the
+        hip-knee part is 0.3 L and the knee-foot part 0.7 L. Range 0.5-12.
+    trunk_mass: mass of one trunk segment (six points of trunk_mass/6). Range 0.01-10.
+    leg_mass: mass of one leg (knee and foot points, half each). Range 0.01-5.
+    width, height, pitch: trunk octahedron width (left-right points), height (top-bottom)
+        and segment pitch (back-front points); 0.2-5 each.
+    point_radius: radius of every mass-point sphere; 0.02-1.
+    foot_knee ... body_active: SPEC §2's five connection categories.
+    foot_friction: Coulomb friction foot <-> ground/pole; trunk_friction: trunk <-> ground.
+    """
+
+    segments: int = 12
+    leg_length: float | tuple[float, ...] = 3.0
+    trunk_mass: float = 0.3
+    leg_mass: float = 0.1
+    width: float = 1.0
+    height: float = 1.0
+    pitch: float = 1.0
+    point_radius: float = 0.15
+    foot_knee: Connection = field(default_factory=lambda: Connection(
+        linear_k=4500, linear_d=5, rot_k=7000, rot_d=40))
+    knee_trunk: Connection = field(default_factory=lambda: Connection(
+        linear_k=1750, linear_d=20, rot_k=8500, rot_d=0))
+    body_internal: Connection = field(default_factory=lambda: Connection(
+        linear_k=5000, linear_d=300, rot_k=600, rot_d=0))
+    body_passive: Connection = field(default_factory=lambda: Connection(
+        linear_k=5500, linear_d=10, rot_k=5000, rot_d=20))
+    body_active: Connection = field(default_factory=lambda: Connection(
+        linear_k=1500, linear_d=20, rot_k=6000, rot_d=30))
+    foot_friction: float = 5.0
+    trunk_friction: float = 0.7
+
+    def __post_init__(self):
+        n = _num("body.segments", self.segments, 3, 64, integer=True)
+        _set(self, "segments", n)
+        legs = self.leg_length
+        if isinstance(legs, (list, tuple)):
+            if len(legs) != n:
+                raise ConfigError("body.leg_length", f"a list needs one value per segment "
+                                  f"({n}), got {len(legs)} values")
+            legs = tuple(_num("body.leg_length", v, 0.5, 12) for v in legs)
+        else:
+            legs = _num("body.leg_length", legs, 0.5, 12)
+        _set(self, "leg_length", legs)
+        _set(self, "trunk_mass", _num("body.trunk_mass", self.trunk_mass, 0.01, 10))
+        _set(self, "leg_mass", _num("body.leg_mass", self.leg_mass, 0.01, 5))
+        for name in ("width", "height", "pitch"):
+            _set(self, name, _num(f"body.{name}", getattr(self, name), 0.2, 5))
+        _set(self, "point_radius", _num("body.point_radius", self.point_radius, 0.02, 1))
+        for name in CONNECTIONS:
+            getattr(self, name).validate(f"body.{name}")
+        _set(self, "foot_friction", _num("body.foot_friction", self.foot_friction, 0, 100))
+        _set(self, "trunk_friction", _num("body.trunk_friction", self.trunk_friction, 0, 100))
+
+    @property
+    def leg_lengths(self) -> tuple[float, ...]:
+        """Leg length of every segment, tail to head."""
+        if isinstance(self.leg_length, tuple):
+            return self.leg_length
+        return (self.leg_length,) * self.segments
+
+
+CONNECTIONS = ("foot_knee", "knee_trunk", "body_internal", "body_passive", "body_active")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Controller:
+    """SPEC §4's decentralised controller; rates per second (the paper's per-step / 0.02).
+
+    variant: "A" (angle detector), "C" (contraction detector) or "A+C".
+    beta: brain speed signal, contraction amplitude; 0-10 (paper sweeps 0-3.1).
+    gamma: sensitivity to foot force N (1/force). rest_length: l_n.
+    window: control steps in the moving average of beta*tanh(gamma*N).
+    omega: intrinsic leg frequency (rad/s). sigma_a, sigma_t: angle / contraction
+        detector gains (1/s); the variant zeroes the one it does not use.
+    c: phase offset of the contraction term (in units of pi).
+    alpha_leg, alpha_foot: leg-yaw and foot-roll amplitudes (degrees).
+    """
+
+    variant: str = "A+C"
+    beta: float = 2.0
+    gamma: float = 0.005
+    rest_length: float = 1.0
+    window: int = 20
+    omega: float = math.pi
+    sigma_a: float = 4.5
+    sigma_t: float = 3.8
+    c: float = 0.5
+    alpha_leg: float = 20.0
+    alpha_foot: float = 20.0
+
+    def __post_init__(self):
+        _choice("controller.variant", self.variant, VARIANTS)
+        _set(self, "beta", _num("controller.beta", self.beta, 0, 10))
+        _set(self, "gamma", _num("controller.gamma", self.gamma, 0, 10))
+        _set(self, "rest_length", _num("controller.rest_length", self.rest_length, 0.1, 10))
+        _set(self, "window", _num("controller.window", self.window, 1, 1000, integer=True))
+        _set(self, "omega", _num("controller.omega", self.omega, 0, 100))
+        _set(self, "sigma_a", _num("controller.sigma_a", self.sigma_a, 0, 1000))
+        _set(self, "sigma_t", _num("controller.sigma_t", self.sigma_t, 0, 1000))
+        _set(self, "c", _num("controller.c", self.c, -2, 2))
+        _set(self, "alpha_leg", _num("controller.alpha_leg", self.alpha_leg, 0, 90))
+        _set(self, "alpha_foot", _num("controller.alpha_foot", self.alpha_foot, 0, 90))
+
+    @property
+    def gains(self) -> tuple[float, float]:
+        """(sigma_a, sigma_t) as used by the variant."""
+        sa = self.sigma_a if self.variant in ("A", "A+C") else 0.0
+        st = self.sigma_t if self.variant in ("C", "A+C") else 0.0
+        return sa, st
+
+
+@dataclass(frozen=True, kw_only=True)
+class Scenario:
+    """Environment. name: "walk" (flat plane) or "climb" (square pole).
+
+    incline: pole angle above the horizontal in degrees, 0-93 (90 vertical).
+    fold: neutral foot angle folded towards the belly when climbing (degrees, 0-180).
+    pole_width: side of the square pole; pole_length: its length (0: long enough for the
+        run, derived from the duration).
+    """
+
+    name: str = "walk"
+    incline: float = 90.0
+    fold: float = 115.0
+    pole_width: float = 1.12
+    pole_length: float = 0.0
+
+    def __post_init__(self):
+        _choice("scenario.name", self.name, SCENARIOS)
+        _set(self, "incline", _num("scenario.incline", self.incline, 0, 93))
+        _set(self, "fold", _num("scenario.fold", self.fold, 0, 180))
+        _set(self, "pole_width", _num("scenario.pole_width", self.pole_width, 0.2, 10))
+        _set(self, "pole_length", _num("scenario.pole_length", self.pole_length, 0, 1e4))
+
+    @property
+    def climbing(self) -> bool:
+        return self.name == "climb"
+
+
+@dataclass(frozen=True, kw_only=True)
+class Sim:
+    """Run length and seed. duration: simulated seconds (0.02-10000); seed: initial leg
+    phases are drawn uniformly from [0, 2pi) with numpy's default_rng(seed);
+    control_dt: the controller period (s), SPEC's 0.02."""
+
+    duration: float = 100.0
+    seed: int = 0
+    control_dt: float = 0.02
+
+    def __post_init__(self):
+        _set(self, "control_dt", _num("sim.control_dt", self.control_dt, 1e-4, 1))
+        _set(self, "duration", _num("sim.duration", self.duration, self.control_dt, 1e4))
+        _set(self, "seed", _num("sim.seed", self.seed, 0, 2**63 - 1, integer=True))
+
+    @property
+    def steps(self) -> int:
+        """Number of control steps."""
+        return int(round(self.duration / self.control_dt))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Physics:
+    """MuJoCo settings and the calibration of SPEC §2's gains onto MJCF (see README).
+
+    timestep: physics step (s); must divide sim.control_dt. gravity: downward acceleration.
+    integrator, solver, iterations, ls_iterations, tolerance, cone, impratio: mjOption.
+    contact_timeconst, contact_dampratio: contact solref; contact_dmin: solimp[0].
+    leg_armature, trunk_armature: reflected inertia on leg / inter-segment joints.
+    hip_scale, knee_scale: multiply the leg-servo gains of categories 2 and 1 (MuJoCo's
+        soft contacts scale with effective mass, so PhysX-sized torques on 0.05 feet
+        penetrate; the gains are re-derived, not copied).
+    slide_scale: multiplies the axial (contraction) stiffness of category 4.
+    trunk_joints: the inter-segment joints modelled (slide and yaw always).
+    trunk_rot_scale: share of categories 4-5's rotational springs put on the roll and yaw
+        hinges (the original's rotational drives act on mass-point orientations, which
+        shape the trunk only indirectly; the trunk's bending stiffness comes from the
+        linear springs' lever arms).
+    damping_time: every spring and servo gets damping >= stiffness * damping_time (s).
+        Stiffness is integrated explicitly; damping implicitly, so at step h a spring of
+        any stiffness on a light link is stable when damping > stiffness * h / 2.
+    """
+
+    timestep: float = 0.02
+    gravity: float = 24.525
+    integrator: str = "discrete"
+    solver: str = "Newton"
+    iterations: int = 20
+    ls_iterations: int = 10
+    tolerance: float = 1e-6
+    cone: str = "elliptic"
+    impratio: float = 1.0
+    contact_timeconst: float = 0.04
+    contact_dampratio: float = 1.0
+    contact_dmin: float = 0.9
+    leg_armature: float = 0.0
+    trunk_armature: float = 0.0
+    hip_scale: float = 0.6
+    knee_scale: float = 0.3
+    slide_scale: float = 0.3
+    damping_time: float = 0.05
+    trunk_joints: tuple[str, ...] = ("slide", "yaw", "pitch")
+    trunk_rot_scale: float = 0.3
+
+    def __post_init__(self):
+        _set(self, "timestep", _num("physics.timestep", self.timestep, 1e-5, 0.1, lo_open=True))
+        _set(self, "gravity", _num("physics.gravity", self.gravity, 0, 1000))
+        _choice("physics.integrator", self.integrator, INTEGRATORS)
+        _choice("physics.solver", self.solver, SOLVERS)
+        _choice("physics.cone", self.cone, CONES)
+        _set(self, "iterations", _num("physics.iterations", self.iterations, 1, 1000, integer=True))
+        _set(self, "ls_iterations", _num("physics.ls_iterations", self.ls_iterations, 1, 1000,
+                                         integer=True))
+        _set(self, "tolerance", _num("physics.tolerance", self.tolerance, 0, 1))
+        _set(self, "impratio", _num("physics.impratio", self.impratio, 0.01, 1000))
+        _set(self, "contact_timeconst", _num("physics.contact_timeconst", self.contact_timeconst,
+                                             0, 1, lo_open=True))
+        _set(self, "contact_dampratio", _num("physics.contact_dampratio", self.contact_dampratio,
+                                             0, 100, lo_open=True))
+        _set(self, "contact_dmin", _num("physics.contact_dmin", self.contact_dmin, 0, 0.9999))
+        _set(self, "leg_armature", _num("physics.leg_armature", self.leg_armature, 0, 100))
+        _set(self, "trunk_armature", _num("physics.trunk_armature", self.trunk_armature, 0, 100))
+        for name in ("hip_scale", "knee_scale", "slide_scale"):
+            _set(self, name, _num(f"physics.{name}", getattr(self, name), 0, 100,
+                                  lo_open=True))
+        _set(self, "damping_time", _num("physics.damping_time", self.damping_time, 0, 1))
+        _set(self, "trunk_rot_scale", _num("physics.trunk_rot_scale", self.trunk_rot_scale,
+                                           0, 100))
+        joints = tuple(self.trunk_joints)
+        if not {"slide", "yaw"} <= set(joints) or not set(joints) <= set(TRUNK_JOINTS):
+            raise ConfigError("physics.trunk_joints", "must hold slide and yaw, optionally "
+                              f"pitch and roll; got {list(joints)}")
+        _set(self, "trunk_joints", tuple(j for j in TRUNK_JOINTS if j in joints))
+
+
+@dataclass(frozen=True, kw_only=True)
+class RunConfig:
+    """Everything one evaluation needs; saved next to every result as ``config.toml``."""
+
+    body: Body = field(default_factory=Body)
+    controller: Controller = field(default_factory=Controller)
+    scenario: Scenario = field(default_factory=Scenario)
+    sim: Sim = field(default_factory=Sim)
+    physics: Physics = field(default_factory=Physics)
+
+    def __post_init__(self):
+        ratio = self.sim.control_dt / self.physics.timestep
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ConfigError("physics.timestep", f"must divide sim.control_dt "
+                              f"({self.sim.control_dt:g}) into whole substeps, got "
+                              f"{self.physics.timestep:g}")
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step."""
+        return int(round(self.sim.control_dt / self.physics.timestep))
+
+    def to_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        legs = d["body"]["leg_length"]
+        if isinstance(legs, tuple):
+            d["body"]["leg_length"] = list(legs)
+        d["physics"]["trunk_joints"] = list(d["physics"]["trunk_joints"])
+        return d
+
+    def key(self) -> str:
+        """Content hash of the resolved config (seed included): a run's identity."""
+        blob = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(blob.encode()).hexdigest()[:32]
+
+    def replace(self, **sections: Mapping[str, Any]) -> "RunConfig":
+        """A copy with some fields changed: ``cfg.replace(controller={"beta": 3})``."""
+        return from_dict(_merge(self.to_dict(), sections))
+
+
+_SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim": Sim,
+             "physics": Physics}
+
+
+def _merge(base: dict, over: Mapping) -> dict:
+    out = dict(base)
+    for k, v in over.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), dict):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
+def _build(cls, data: Mapping, prefix: str):
+    if not isinstance(data, Mapping):
+        raise ConfigError(prefix, f"must be a table, got {data!r}")
+    names = {f.name: f for f in fields(cls)}
+    unknown = sorted(set(data) - set(names))
+    if unknown:
+        raise ConfigError(f"{prefix}.{unknown[0]}", f"unknown key; allowed: {', '.join(names)}")
+    kwargs = {}
+    for k, v in data.items():
+        if cls is Body and k in CONNECTIONS:
+            base = dataclasses.asdict(getattr(Body(), k))
+            v = _build(Connection, _merge(base, v) if isinstance(v, Mapping) else v,
+                       f"{prefix}.{k}")
+        elif (cls is Body and k == "leg_length") or (cls is Physics and k == "trunk_joints"):
+            v = tuple(v) if isinstance(v, list) else v
+        kwargs[k] = v
+    return cls(**kwargs)
+
+
+def from_dict(data: Mapping) -> RunConfig:
+    """Build a validated RunConfig from nested mappings (TOML layout); missing = default."""
+    unknown = sorted(set(data) - set(_SECTIONS))
+    if unknown:
+        raise ConfigError(unknown[0], f"unknown section; allowed: {', '.join(_SECTIONS)}")
+    return RunConfig(**{k: _build(_SECTIONS[k], v, k) for k, v in data.items()})
+
+
+def load_toml(path: str | Path) -> dict:
+    """Read a TOML config file into nested dicts; errors name the file."""
+    p = Path(path)
+    try:
+        with p.open("rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise ConfigError("--config", f"file not found: {p}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError("--config", f"malformed TOML in {p}: {exc}") from None
+    except OSError as exc:
+        raise ConfigError("--config", f"cannot read {p}: {exc.strerror}") from None
+
+
+def to_toml(cfg: RunConfig) -> str:
+    import tomli_w
+    return tomli_w.dumps(cfg.to_dict())
+
+
+# flat names (CLI flags and simulate() keywords) -> (section, field)
+FLAT = {
+    "scenario": ("scenario", "name"),
+    "incline": ("scenario", "incline"),
+    "fold": ("scenario", "fold"),
+    "variant": ("controller", "variant"),
+    "beta": ("controller", "beta"),
+    "leg_length": ("body", "leg_length"),
+    "segments": ("body", "segments"),
+    "trunk_mass": ("body", "trunk_mass"),
+    "duration": ("sim", "duration"),
+    "seed": ("sim", "seed"),
+}
+
+
+def resolve(base: Mapping | None = None, **flat: Any) -> RunConfig:
+    """A validated RunConfig from nested ``base`` (e.g. a TOML file's tables) overridden
+    by flat keywords (``beta=3, leg_length=[...]``); None values are ignored."""
+    over: dict = {}
+    for key, value in flat.items():
+        if value is None:
+            continue
+        if key not in FLAT:
+            raise ConfigError(key, f"unknown parameter; allowed: {', '.join(FLAT)}")
+        sec, name = FLAT[key]
+        over.setdefault(sec, {})[name] = list(value) if isinstance(value, tuple) else value
+    return from_dict(_merge(dict(base or {}), over))

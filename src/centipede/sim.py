@@ -1,0 +1,309 @@
+"""The simulation loop: models, controller and recorder stepped with ``mujoco.batch``.
+
+A single run is a batch of one. All simulations of a batch share the segment count, the
+scenario kind and the timing (so that their MjData layouts agree); their bodies,
+environments and controller parameters may differ (each gets its own compiled model).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import mujoco
+import mujoco.batch
+import numpy as np
+from numba import njit
+
+from . import classify, controller, measures, model, names
+from .config import RunConfig
+
+# mjtWarning entries that mean the state can no longer be trusted
+_BAD_WARNINGS = {
+    int(mujoco.mjtWarning.mjWARN_BADQPOS): "bad qpos (NaN/Inf or huge)",
+    int(mujoco.mjtWarning.mjWARN_BADQVEL): "bad qvel (NaN/Inf or huge)",
+    int(mujoco.mjtWarning.mjWARN_BADQACC): "bad qacc (NaN/Inf or huge)",
+    int(mujoco.mjtWarning.mjWARN_CONTACTFULL): "contact buffer full",
+    int(mujoco.mjtWarning.mjWARN_CNSTRFULL): "constraint buffer full",
+}
+CHECK_EVERY = 25          # control steps between health checks (0.5 s)
+MAX_SPEED = 500.0         # a joint faster than this (units or rad per s) has blown up
+RECORD_CHOICES = ("full", "tail")
+
+TIMESERIES_KEYS = ("t", "phase_left", "phase_right", "segment_front", "segment_back",
+                   "foot_force_left", "foot_force_right", "actuator_length_left",
+                   "actuator_length_right")
+
+
+@dataclass
+class Result:
+    """One evaluation: ``summary`` (JSON-able dict, SPEC keys) and ``timeseries``
+    (arrays of TIMESERIES_KEYS, one row per recorded control step; with record="tail"
+    only the last measures.SUMMARY_WINDOW steps)."""
+
+    config: RunConfig
+    summary: dict
+    timeseries: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+class _Recorder:
+    """Preallocated per-step buffers for all simulations at once, (T, B, ...); with
+    record="tail" a ring of the last SUMMARY_WINDOW steps."""
+
+    def __init__(self, steps: int, b: int, n: int, record: str):
+        self.size = steps if record == "full" else min(steps, measures.SUMMARY_WINDOW)
+        self.theta = np.zeros((self.size, b, n, 2))
+        self.front = np.zeros((self.size, b, n, 3))
+        self.back = np.zeros((self.size, b, n, 3))
+        self.force = np.zeros((self.size, b, n, 2))
+        self.length = np.zeros((self.size, b, n - 1, 2))
+
+    def timeseries(self, sim: int, last: int, control_dt: float) -> dict[str, np.ndarray]:
+        """Steps [0, last) of simulation ``sim`` that were kept, as SPEC arrays."""
+        start = max(0, last - self.size)
+        rows = np.arange(start, last) % self.size
+        front, back = _segment_points(self.front[rows, sim], self.back[rows, sim])
+        return {
+            "t": np.arange(start, last) * control_dt,
+            "phase_left": self.theta[rows, sim, :, 0],
+            "phase_right": self.theta[rows, sim, :, 1],
+            "segment_front": front,
+            "segment_back": back,
+            "foot_force_left": self.force[rows, sim, :, 0],
+            "foot_force_right": self.force[rows, sim, :, 1],
+            "actuator_length_left": self.length[rows, sim, :, 0],
+            "actuator_length_right": self.length[rows, sim, :, 1],
+        }
+
+
+def _segment_points(front_site: np.ndarray, back_site: np.ndarray):
+    """Segment front/back points (T, N, 3) from the point sites: the point of each
+    inter-segment connection is the midpoint of its two facing sites, so that the axial
+    slide (contraction) shows in the segment lengths."""
+    front, back = front_site.copy(), back_site.copy()
+    mid = 0.5 * (front_site[:, :-1] + back_site[:, 1:])
+    front[:, :-1] = mid
+    back[:, 1:] = mid
+    return front, back
+
+
+@njit(cache=True)
+def _tick(k, row, sd, ctrl, theta, history, total, p, geo, foot_i, len_i, front_i, back_i,
+          slide_i, yaw_i, sign, hip_i, knee_i, r_theta, r_front, r_back, r_force, r_len):
+    """Sensors -> controller -> actuators for every simulation, and the recorder row
+    (skipped when row < 0). geo: (B, 2) segment pitch and trunk width."""
+    nb, n = theta.shape[0], theta.shape[1]
+    force = np.empty((nb, n, 2))
+    length = np.empty((nb, n - 1, 2))
+    for b in range(nb):
+        for i in range(n):
+            for s in range(2):
+                fx, fy, fz = sd[b, foot_i[i, s, 0]], sd[b, foot_i[i, s, 1]], sd[b, foot_i[i, s, 2]]
+                force[b, i, s] = math.sqrt(fx * fx + fy * fy + fz * fz)
+        for j in range(n - 1):
+            for s in range(2):
+                length[b, j, s] = sd[b, len_i[j, s]]
+    new, muscle, hip, knee = controller.step(theta, history, total, k, force, length, p)
+    for b in range(nb):
+        pitch, width = geo[b, 0], geo[b, 1]
+        for j in range(n - 1):
+            ml, mr = muscle[b, j, 0], muscle[b, j, 1]
+            ctrl[b, slide_i[j]] = sign[j] * (0.5 * (ml + mr) - pitch)
+            ctrl[b, yaw_i[j]] = sign[j] * (mr - ml) / width
+        for i in range(n):
+            for s in range(2):
+                ctrl[b, hip_i[i, s]] = hip[b, i, s]
+                ctrl[b, knee_i[i, s]] = knee[b, i, s]
+    if row >= 0:
+        for b in range(nb):
+            for i in range(n):
+                for s in range(2):
+                    r_theta[row, b, i, s] = theta[b, i, s]
+                    r_force[row, b, i, s] = force[b, i, s]
+                for d in range(3):
+                    r_front[row, b, i, d] = sd[b, front_i[i, d]]
+                    r_back[row, b, i, d] = sd[b, back_i[i, d]]
+            for j in range(n - 1):
+                for s in range(2):
+                    r_len[row, b, j, s] = length[b, j, s]
+    theta[:] = new
+
+
+def _check_batchable(cfgs: Sequence[RunConfig]) -> None:
+    ref = cfgs[0]
+
+    def shape(c):
+        return (c.body.segments, c.scenario.name, c.physics.timestep, c.sim.control_dt,
+                c.sim.steps, c.controller.window, c.physics.trunk_joints)
+
+    for c in cfgs[1:]:
+        if shape(c) != shape(ref):
+            raise ValueError("simulations of one batch must share segments, scenario, "
+                             "timestep, control_dt, duration, window and trunk_joints")
+
+
+# controller and seed fields do not change the compiled model
+_MODEL_NEUTRAL = {"controller": {"variant": "A+C", "beta": 0.0, "sigma_a": 0.0,
+                                 "sigma_t": 0.0, "gamma": 0.0, "omega": 0.0, "c": 0.0,
+                                 "alpha_leg": 0.0, "alpha_foot": 0.0, "rest_length": 1.0},
+                  "sim": {"seed": 0}}
+
+
+def _models(cfgs: Sequence[RunConfig]):
+    """One compiled model per distinct model-relevant config, shared across trials."""
+    cache: dict[str, tuple[mujoco.MjModel, model.Layout]] = {}
+    out = []
+    for c in cfgs:
+        key = c.replace(**_MODEL_NEUTRAL).key()
+        if key not in cache:
+            cache[key] = model.build(c)
+        out.append(cache[key])
+    return out
+
+
+def run(cfg: RunConfig, *, record: str = "full") -> Result:
+    """Simulate one evaluation; returns its summary and time series."""
+    return run_batch([cfg], record=record)[0]
+
+
+def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1,
+              record: str = "full") -> list[Result]:
+    """Simulate many evaluations together on ``nthread`` native threads.
+
+    Each simulation stops early when it goes unstable (status "unstable" with a reason)
+    or, climbing, when it falls off the pole (status "fell" with the time); the others
+    run on. A simulation's result does not depend on its batch or the thread count.
+    """
+    if record not in RECORD_CHOICES:
+        raise ValueError(f"record must be one of {RECORD_CHOICES}")
+    cfgs = list(cfgs)
+    _check_batchable(cfgs)
+    wall0 = time.perf_counter()
+    built = _models(cfgs)
+    models = [m for m, _ in built]
+    lay = built[0][1]
+    ref = cfgs[0]
+    b, n, steps, nsub = len(cfgs), ref.body.segments, ref.sim.steps, ref.substeps
+
+    batch = mujoco.batch.Batch(models[0], nsim=b, nthread=nthread)
+    if any(m is not models[0] for m in models):
+        batch.set_models(models)
+    # outputs bound before the reset, so that its forward pass fills them
+    sensordata = batch.bind("sensordata")
+    qvel = batch.bind("qvel")
+    ctrl = batch.bind("ctrl")
+    batch.reset()
+
+    p = controller.params(cfgs)
+    geo = np.array([[c.body.pitch, c.body.width] for c in cfgs])
+    state = controller.initial_state([c.sim.seed for c in cfgs], n, ref.controller.window)
+    rec = _Recorder(steps, b, n, record)
+    status = ["ok"] * b
+    reason: list[str | None] = [None] * b
+    stop = np.full(b, steps)
+    head = lay.front[n - 1]
+    head0 = sensordata[:, head].copy()
+    head1 = head0.copy()
+    poles = [_Pole(c, m) if c.scenario.climbing else None for c, m in zip(cfgs, models)]
+    idx = (lay.foot_force, lay.muscle_length, lay.front, lay.back, lay.slide_ctrl,
+           lay.yaw_ctrl, lay.muscle_sign, lay.hip_ctrl, lay.knee_ctrl)
+    bufs = (rec.theta, rec.front, rec.back, rec.force, rec.length)
+    first_kept = steps - rec.size
+    ids = None
+    live = list(range(b))
+
+    def halt(i, k, what, why):
+        status[i], reason[i], stop[i] = what, why, k
+        head1[i] = sensordata[i, head]
+
+    for k in range(steps):
+        row = (k % rec.size) if k >= first_kept else -1
+        _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, p, geo,
+              *idx, *bufs)
+        try:
+            batch.step(ids=ids, nstep=nsub)
+        except mujoco.batch.SimulationError as exc:
+            for i in exc.ids:
+                halt(int(i), k + 1, "unstable", f"MuJoCo error: {batch.error(int(i))}")
+        if (k + 1) % CHECK_EVERY == 0 or k + 1 == steps:
+            for i in live:
+                if status[i] != "ok":
+                    continue
+                why = _unhealthy(batch.warning[i], sensordata[i], qvel[i], lay)
+                if why:
+                    halt(i, k + 1, "unstable", why)
+                elif poles[i] is not None and poles[i].fallen(sensordata[i], lay):
+                    halt(i, k + 1, "fell",
+                         f"lost the pole at t={(k + 1) * ref.sim.control_dt:.2f} s")
+        if any(s != "ok" for s in (status[i] for i in live)):
+            live = [i for i in live if status[i] == "ok"]
+            if not live:
+                break
+            ids = np.array(live)
+    for i in live:
+        head1[i] = sensordata[i, head]
+    state.k = steps
+
+    wall = (time.perf_counter() - wall0) / b
+    return [Result(config=cfg, summary=_summary(cfg, ts, head0[i], head1[i], status[i],
+                                                reason[i], int(stop[i]), wall),
+                   timeseries=ts)
+            for i, cfg in enumerate(cfgs)
+            for ts in [rec.timeseries(i, int(stop[i]), ref.sim.control_dt)]]
+
+
+class _Pole:
+    """Fell off: the trunk's centre is farther from the pole axis than any grip allows."""
+
+    def __init__(self, cfg: RunConfig, m: mujoco.MjModel):
+        a = math.radians(cfg.scenario.incline)
+        self.axis = np.array([math.cos(a), 0.0, math.sin(a)])
+        self.origin = m.geom(names.POLE).pos.copy()
+        self.limit = (cfg.scenario.pole_width / 2 * math.sqrt(2) + cfg.body.height
+                      + max(cfg.body.leg_lengths) + 2 * cfg.body.point_radius)
+
+    def fallen(self, sd: np.ndarray, lay: model.Layout) -> bool:
+        rel = sd[lay.front].mean(axis=0) - self.origin
+        off = rel - np.dot(rel, self.axis) * self.axis
+        return float(np.linalg.norm(off)) > self.limit
+
+
+def _unhealthy(warn: np.ndarray, sd: np.ndarray, qvel: np.ndarray,
+               lay: model.Layout) -> str | None:
+    for w, why in _BAD_WARNINGS.items():
+        if warn[w, 0] > 0:
+            return why
+    if not (np.all(np.isfinite(sd)) and np.all(np.isfinite(qvel))):
+        return "NaN/Inf in the state"
+    if float(np.max(np.abs(qvel))) > MAX_SPEED:
+        return f"a joint moved faster than {MAX_SPEED:g} per second"
+    length = sd[lay.muscle_length]
+    if float(length.min()) < 0.05 or float(length.max()) > 5.0:
+        return "trunk flew apart (a muscle length left [0.05, 5])"
+    return None
+
+
+def _summary(cfg, ts, head0, head1, status, reason, stop, wall) -> dict:
+    ok = status == "ok"
+    stable = status != "unstable"
+    distance, height = measures.displacement(head0, head1, climbing=cfg.scenario.climbing,
+                                             incline_deg=cfg.scenario.incline)
+    m = measures.summarize(ts) if ok else {}
+    out = {"status": status}
+    if reason:
+        out["reason"] = reason
+    out.update({
+        "pattern": classify.classify(m) if ok else None,
+        "distance": distance if stable else None,
+        "height_gain": height if stable else None,
+        "speed": distance / cfg.sim.duration if ok else None,
+    })
+    for key in ("ipd_mean", "ipd_std", "cpd_mean", "cpd_std", "undulation_mean",
+                "segment_length_std"):
+        out[key] = m.get(key)
+    out.update({"simulated": stop * cfg.sim.control_dt, "seed": cfg.sim.seed,
+                "duration": cfg.sim.duration, "physics_dt": cfg.physics.timestep,
+                "wall_s": wall, "config": cfg.to_dict()})
+    return out
