@@ -290,7 +290,7 @@ class Physics:
     trunk_armature: float = 0.0
     hip_scale: float = 0.6
     knee_scale: float = 0.3
-    slide_scale: float = 0.3
+    slide_scale: float = 0.6
     damping_time: float = 0.05
     trunk_joints: tuple[str, ...] = ("slide", "yaw", "pitch")
     trunk_rot_scale: float = 0.3
