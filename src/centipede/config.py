@@ -263,7 +263,10 @@ class Physics:
     hip_scale, knee_scale: multiply the leg-servo gains of categories 2 and 1 (MuJoCo's
         soft contacts scale with effective mass, so PhysX-sized torques on 0.05 feet
         penetrate; the gains are re-derived, not copied).
-    slide_scale: multiplies the axial (contraction) stiffness of category 4.
+    slide_scale, pitch_scale: multiply the axial (contraction) and pitch stiffness of
+        category 4.
+    muscle_force: the most one muscle pulls or pushes (0: unlimited); the pair's slide
+        drive is limited to 2x, its yaw drive to width x this.
     trunk_joints: the inter-segment joints modelled (slide and yaw always).
     trunk_rot_scale: share of categories 4-5's rotational springs put on the roll and yaw
         hinges (the original's rotational drives act on mass-point orientations, which
@@ -291,6 +294,8 @@ class Physics:
     hip_scale: float = 0.6
     knee_scale: float = 0.3
     slide_scale: float = 0.6
+    pitch_scale: float = 1.0
+    muscle_force: float = 0.0
     damping_time: float = 0.05
     trunk_joints: tuple[str, ...] = ("slide", "yaw", "pitch")
     trunk_rot_scale: float = 0.3
@@ -313,12 +318,13 @@ class Physics:
         _set(self, "contact_dmin", _num("physics.contact_dmin", self.contact_dmin, 0, 0.9999))
         _set(self, "leg_armature", _num("physics.leg_armature", self.leg_armature, 0, 100))
         _set(self, "trunk_armature", _num("physics.trunk_armature", self.trunk_armature, 0, 100))
-        for name in ("hip_scale", "knee_scale", "slide_scale"):
+        for name in ("hip_scale", "knee_scale", "slide_scale", "pitch_scale"):
             _set(self, name, _num(f"physics.{name}", getattr(self, name), 0, 100,
                                   lo_open=True))
         _set(self, "damping_time", _num("physics.damping_time", self.damping_time, 0, 1))
         _set(self, "trunk_rot_scale", _num("physics.trunk_rot_scale", self.trunk_rot_scale,
                                            0, 100))
+        _set(self, "muscle_force", _num("physics.muscle_force", self.muscle_force, 0, 1e7))
         joints = tuple(self.trunk_joints)
         if not {"slide", "yaw"} <= set(joints) or not set(joints) <= set(TRUNK_JOINTS):
             raise ConfigError("physics.trunk_joints", "must hold slide and yaw, optionally "

@@ -202,6 +202,10 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
             kp = gain * active.linear_k
             a.set_to_position(kp=kp, kv=_damp(kp, gain * active.linear_d, phys))
             a.ctrllimited = False
+            if phys.muscle_force > 0:
+                limit = phys.muscle_force * (2.0 if kind == "slide" else w)
+                a.forcelimited = True
+                a.forcerange = (-limit, limit)
 
     # ---- sensors (read by the controller and the recorder) ---------------------------
     for i in range(n):
@@ -255,8 +259,8 @@ def _trunk_joints(b, k: int, anchor, body: Body, phys) -> None:
                   2 * passive.linear_k * phys.slide_scale, 2 * passive.linear_d),
         "yaw": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1), rot * active.rot_k,
                 rot * active.rot_d),
-        "pitch": (mujoco.mjtJoint.mjJNT_HINGE, (0, 1, 0), 2 * passive.linear_k * arm,
-                  2 * passive.linear_d * arm),
+        "pitch": (mujoco.mjtJoint.mjJNT_HINGE, (0, 1, 0),
+                  2 * passive.linear_k * arm * phys.pitch_scale, 2 * passive.linear_d * arm),
         "roll": (mujoco.mjtJoint.mjJNT_HINGE, (1, 0, 0), rot * passive.rot_k,
                  rot * passive.rot_d),
     }

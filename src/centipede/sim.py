@@ -46,6 +46,9 @@ class Result:
     config: RunConfig
     summary: dict
     timeseries: dict[str, np.ndarray] = field(default_factory=dict)
+    frames: dict[str, np.ndarray] | None = None
+    """With ``frame_rate``: ``t`` [F], ``qpos`` [F, nq] and ``foot_force`` [F, N, 2] at
+    every frame time, to render the run afterwards (see ``centipede.video``)."""
 
 
 class _Recorder:
@@ -163,15 +166,18 @@ def _models(cfgs: Sequence[RunConfig]):
     return out
 
 
-def run(cfg: RunConfig, *, record: str = "full") -> Result:
+def run(cfg: RunConfig, *, record: str = "full", frame_rate: float | None = None) -> Result:
     """Simulate one evaluation; returns its summary and time series."""
-    return run_batch([cfg], record=record)[0]
+    return run_batch([cfg], record=record, frame_rate=frame_rate)[0]
 
 
-def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1,
-              record: str = "full") -> list[Result]:
+def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1, record: str = "full",
+              frame_rate: float | None = None) -> list[Result]:
     """Simulate many evaluations together on ``nthread`` native threads.
 
+    record: "full" keeps every control step, "tail" only the last 200 (enough for the
+    summary). frame_rate: if given, also keep the state at that many frames per
+    simulated second (Result.frames), for videos.
     Each simulation stops early when it goes unstable (status "unstable" with a reason)
     or, climbing, when it falls off the pole (status "fell" with the time); the others
     run on. A simulation's result does not depend on its batch or the thread count.
@@ -194,6 +200,7 @@ def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1,
     sensordata = batch.bind("sensordata")
     qvel = batch.bind("qvel")
     ctrl = batch.bind("ctrl")
+    qpos = batch.bind("qpos")
     batch.reset()
 
     p = controller.params(cfgs)
@@ -214,11 +221,18 @@ def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1,
     ids = None
     live = list(range(b))
 
+    frame_steps = _frame_steps(steps, ref.sim.control_dt, frame_rate)
+    frames = {"k": [], "qpos": [], "foot_force": []}
+
     def halt(i, k, what, why):
         status[i], reason[i], stop[i] = what, why, k
         head1[i] = sensordata[i, head]
 
     for k in range(steps):
+        if frame_steps is not None and frame_steps.get(k):
+            frames["k"].append(k)
+            frames["qpos"].append(qpos.copy())
+            frames["foot_force"].append(np.linalg.norm(sensordata[:, lay.foot_force], axis=-1))
         row = (k % rec.size) if k >= first_kept else -1
         _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, p, geo,
               *idx, *bufs)
@@ -247,11 +261,29 @@ def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1,
     state.k = steps
 
     wall = (time.perf_counter() - wall0) / b
-    return [Result(config=cfg, summary=_summary(cfg, ts, head0[i], head1[i], status[i],
-                                                reason[i], int(stop[i]), wall),
-                   timeseries=ts)
-            for i, cfg in enumerate(cfgs)
-            for ts in [rec.timeseries(i, int(stop[i]), ref.sim.control_dt)]]
+    out = []
+    for i, cfg in enumerate(cfgs):
+        ts = rec.timeseries(i, int(stop[i]), ref.sim.control_dt)
+        res = Result(config=cfg, summary=_summary(cfg, ts, head0[i], head1[i], status[i],
+                                                  reason[i], int(stop[i]), wall),
+                     timeseries=ts)
+        if frame_steps is not None:
+            keep = [j for j, k in enumerate(frames["k"]) if k < stop[i]]
+            res.frames = {
+                "t": np.array([frames["k"][j] for j in keep]) * ref.sim.control_dt,
+                "qpos": np.array([frames["qpos"][j][i] for j in keep]),
+                "foot_force": np.array([frames["foot_force"][j][i] for j in keep]),
+            }
+        out.append(res)
+    return out
+
+
+def _frame_steps(steps: int, control_dt: float, rate: float | None) -> dict[int, bool] | None:
+    """Control steps nearest to each frame time j / rate (the state before that step)."""
+    if not rate:
+        return None
+    n = int(steps * control_dt * rate + 1e-9)
+    return {min(steps - 1, int(round(j / rate / control_dt))): True for j in range(n)}
 
 
 class _Pole:
