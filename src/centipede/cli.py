@@ -143,12 +143,15 @@ def cmd_run(args) -> int:
     from .sim import run
     cfg = config_from_args(args)
     out = Path(args.out) if args.out else (None if args.json else _default_out(cfg))
-    res = run(cfg)
+    size = _video_size(args, out)          # checked before simulating
+    res = run(cfg, frame_rate=None if size is None else _video_fps())
     wrote: list[Path] = []
     if out is not None:
         wrote = results.save_run(out, cfg, res.summary, res.timeseries)
         if res.summary["simulated"] > 0:
             wrote += plots.run_figures(res.timeseries, out, title=_title(cfg, res.summary))
+        if size is not None and len(res.frames["t"]):
+            wrote.append(_video("write_video", cfg, res.frames, out / "run.mp4", size))
     if args.json:
         print(json.dumps(res.summary))
     else:
@@ -175,6 +178,76 @@ def cmd_export_mjcf(args) -> int:
     return 0
 
 
+def cmd_bench(args) -> int:
+    from . import bench
+    if args.repeat < 1:
+        raise ConfigError("--repeat", f"must be an integer >= 1, got {args.repeat}")
+    if args.scaling:
+        rows = bench.scaling()
+        if args.json:
+            print(json.dumps(rows))
+        else:
+            for r in rows:
+                print(f"segments {r['segments']:3d}  leg {r['leg_length']:5.2f}  nv {r['nv']:4d}  "
+                      f"{r['us_per_control_step']:7.1f} us/step  {r['realtime_factor']:7.1f}x")
+        return 0
+    result = bench.bench(repeat=args.repeat)
+    print(json.dumps(result, indent=None if args.json else 2) if args.json
+          else bench.format_table(result))
+    return 0
+
+
+def _video(name: str, *a):
+    """centipede.video.<name>(*a), its errors turned into one-line usage errors."""
+    from . import video
+    try:
+        return getattr(video, name)(*a)
+    except video.VideoError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _video_fps() -> int:
+    from .video import FPS
+    return FPS
+
+
+def _video_size(args, out):
+    """(W, H) when the run asked for a video (backend and writer checked), else None."""
+    if not (getattr(args, "video", False) or getattr(args, "video_size", None)):
+        return None
+    if out is None:
+        raise UsageError("--video: needs --out DIR (with --json and no --out nothing is "
+                         "written)")
+    return _video("check", args.video_size)
+
+
+def cmd_view(args) -> int:
+    cfg = config_from_args(args)
+    t = _video("view", cfg)
+    print(f"viewer closed after {t:.2f} simulated s")
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from . import plots, results
+    folder = Path(args.dir)
+    missing = [f for f in (results.SUMMARY, results.TIMESERIES, results.CONFIG)
+               if not (folder / f).is_file()]
+    if missing:
+        raise UsageError(f"DIR: {folder} is not a saved run (no {', '.join(missing)})")
+    try:
+        cfg, summary, ts = results.load_run(folder)
+        need = ("t", "phase_left", "phase_right")
+        if any(k not in ts for k in need) or not len(ts["t"]):
+            raise ValueError(f"{results.TIMESERIES} lacks {', '.join(need)} or is empty")
+    except (OSError, ValueError, KeyError) as exc:
+        raise UsageError(f"DIR: cannot read the run in {folder}: "
+                         f"{' '.join(str(exc).split())}") from None
+    wrote = plots.run_figures(ts, folder, title=_title(cfg, summary))
+    print(f"wrote {folder}/: " + " ".join(p.name for p in wrote))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="centipede", description="Decentralised centipede locomotion on MuJoCo "
                 "(Norstein et al.): run, look at and sweep the walking and climbing "
@@ -190,6 +263,13 @@ def build_parser() -> argparse.ArgumentParser:
                    "<variant>_beta<beta>_seed<seed>; none with --json unless given)")
     r.add_argument("--json", action="store_true",
                    help="print only the summary as one JSON object on stdout")
+    r.add_argument("--video", action="store_true",
+                   help="also write DIR/run.mp4: 30 frames per simulated second, a camera "
+                        "following the creature, feet in contact green, the simulated time "
+                        "in a corner (offscreen; needs EGL or OSMesa)")
+    r.add_argument("--video-size", metavar="WxH",
+                   help="video frame size in pixels, even numbers (default 640x480); "
+                        "implies --video")
     r.set_defaults(func=cmd_run)
 
     e = sub.add_parser("export-mjcf", help="write the model as MJCF XML",
@@ -198,6 +278,30 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("file", metavar="FILE.xml", help="path of the XML file to write")
     add_config_flags(e, run_flags=False)
     e.set_defaults(func=cmd_export_mjcf)
+
+    v = sub.add_parser("view", help="watch the creature live in MuJoCo's viewer",
+                       description="Open MuJoCo's interactive viewer with the controller "
+                       "running live in real time (same flags as run; it runs for "
+                       "--duration simulated seconds, then holds). Needs a display.")
+    add_config_flags(v)
+    v.set_defaults(func=cmd_view)
+
+    pl = sub.add_parser("plot", help="re-draw a saved run's figures",
+                        description="Re-draw footfall.png and phase_differences.png of a "
+                        "saved run folder from its timeseries.npz, without simulating.")
+    pl.add_argument("dir", metavar="DIR", help="a run folder written by centipede run --out")
+    pl.set_defaults(func=cmd_plot)
+
+    b = sub.add_parser("bench", help="time an evaluation against bare MuJoCo",
+                       description="Time a 100-s evaluation through our runner and a bare "
+                       "mj_step loop replaying its controls on the same model, for the "
+                       "default walker and climber; batch throughput with 1 and 2 workers.")
+    b.add_argument("--json", action="store_true", help="print the figures as one JSON object")
+    b.add_argument("--repeat", type=int, default=3,
+                   help="timed repetitions, the median is reported (default 3)")
+    b.add_argument("--scaling", action="store_true",
+                   help="instead: real-time factor against segments (6-48) and leg length")
+    b.set_defaults(func=cmd_bench)
     return p
 
 

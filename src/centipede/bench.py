@@ -1,0 +1,160 @@
+"""``centipede bench``: the cost of an evaluation, ours against bare MuJoCo.
+
+For each scenario the same compiled model is stepped twice over the same simulated time:
+once through our runner (controller, sensing, recording, health checks, measures and
+classification included) and once by a bare ``mj_step`` loop that replays the very
+controls the runner computed (rebuilt from its recorded time series), so both follow the
+same trajectory and meet the same contacts. Timings are the median of ``repeat`` runs.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import time
+
+import mujoco
+import numpy as np
+
+from . import controller, model, sim
+from .config import RunConfig, resolve
+
+SCENARIOS = {
+    "walk": {},
+    "climb": {"scenario": "climb", "incline": 90.0, "leg_length": 1.5, "beta": 2.5},
+}
+
+
+def replay_controls(cfg: RunConfig, ts: dict, lay: model.Layout, nu: int) -> np.ndarray:
+    """The ctrl vector of every control step, (T, nu), recomputed from a run's recorded
+    phases, foot forces and the controller's own functions (the runner's exact input)."""
+    p = controller.params([cfg])
+    theta = np.stack([ts["phase_left"], ts["phase_right"]], axis=-1)      # (T, N, 2)
+    force = np.stack([ts["foot_force_left"], ts["foot_force_right"]], axis=-1)
+    t = theta.shape[0]
+    pt = np.repeat(p, t, axis=0)
+    drive = controller.body_drive(force, pt)                              # (T, N-1, 2)
+    w = cfg.controller.window
+    total = np.zeros_like(drive)
+    acc = np.zeros(drive.shape[1:])
+    for k in range(t):                       # the runner's running sum, in its order
+        acc = acc + (drive[k] - (drive[k - w] if k >= w else 0.0))
+        total[k] = acc
+    muscle = cfg.controller.rest_length - total / w
+    hip, knee = controller.leg_targets(theta, pt)
+    u = np.zeros((t, nu))
+    sign, pitch, width = lay.muscle_sign, cfg.body.pitch, cfg.body.width
+    u[:, lay.slide_ctrl] = sign * (0.5 * (muscle[..., 0] + muscle[..., 1]) - pitch)
+    u[:, lay.yaw_ctrl] = sign * (muscle[..., 1] - muscle[..., 0]) / width
+    u[:, lay.hip_ctrl] = hip
+    u[:, lay.knee_ctrl] = knee
+    return u
+
+
+def _bare(m: mujoco.MjModel, u: np.ndarray, nsub: int) -> tuple[float, mujoco.MjData]:
+    d = mujoco.MjData(m)
+    t0 = time.perf_counter()
+    for k in range(u.shape[0]):
+        d.ctrl[:] = u[k]
+        for _ in range(nsub):
+            mujoco.mj_step(m, d)
+    return time.perf_counter() - t0, d
+
+
+def _profile(d: mujoco.MjData, steps: int) -> dict[str, float]:
+    """MuJoCo's own stage timers, microseconds per physics step."""
+    out = {}
+    for name in ("STEP", "POSITION", "VELOCITY", "ACTUATION", "CONSTRAINT", "ADVANCE",
+                 "POS_KINEMATICS", "POS_INERTIA", "POS_COLLISION", "POS_MAKE"):
+        tm = d.timer[int(getattr(mujoco.mjtTimer, f"mjTIMER_{name}"))]
+        out[name.lower()] = tm.duration / max(steps, 1) * 1e6
+    return out
+
+
+def bench_scenario(cfg: RunConfig, *, repeat: int = 3, batch: int = 8) -> dict:
+    sim.run(cfg.replace(sim={"duration": 1.0}))                # compile the kernels
+    walls, res = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        res = sim.run(cfg)
+        walls.append(time.perf_counter() - t0)
+    m, lay = model.build(cfg)
+    u = replay_controls(cfg, res.timeseries, lay, m.nu)
+    bares, d = [], None
+    for _ in range(repeat):
+        w, d = _bare(m, u, cfg.substeps)
+        bares.append(w)
+    ours, bare = statistics.median(walls), statistics.median(bares)
+    # the bare replay must meet the same physics: compare the head's final position
+    head = d.sensordata[lay.front[-1]]
+    drift = float(np.linalg.norm(head - res.timeseries["segment_front"][-1, -1]))
+    steps = u.shape[0] * cfg.substeps
+    cfgs = [cfg.replace(sim={"seed": s}) for s in range(batch)]
+    thr = {}
+    for n in (1, 2):
+        t0 = time.perf_counter()
+        sim.run_batch(cfgs, nthread=n, record="tail")
+        thr[n] = batch / (time.perf_counter() - t0)
+    return {
+        "evaluation_wall_s": ours,
+        "bare_mj_step_wall_s": bare,
+        "overhead_ratio": ours / bare,
+        "realtime_factor": cfg.sim.duration / ours,
+        "bare_realtime_factor": cfg.sim.duration / bare,
+        "physics_dt": cfg.physics.timestep,
+        "control_dt": cfg.sim.control_dt,
+        "simulated_s": cfg.sim.duration,
+        "nv": m.nv,
+        "replay_head_drift": drift,
+        "status": res.summary["status"],
+        "pattern": res.summary["pattern"],
+        "throughput_evals_per_s": {"1": thr[1], "2": thr[2]},
+        "speedup_2_workers": thr[2] / thr[1],
+        "batch_size": batch,
+        "profile_us_per_step": _profile(d, steps * repeat),
+    }
+
+
+def bench(*, repeat: int = 3, duration: float = 100.0, batch: int = 8) -> dict:
+    """Both scenarios' figures (see bench_scenario) plus the machine's core count."""
+    out = {}
+    for name, flat in SCENARIOS.items():
+        out[name] = bench_scenario(resolve(duration=duration, **flat), repeat=repeat,
+                                   batch=batch)
+    out["cpu_count"] = os.cpu_count()
+    out["mujoco"] = mujoco.__version__
+    return out
+
+
+def scaling(*, duration: float = 20.0) -> list[dict]:
+    """Real-time factor of one evaluation against segment count and leg length."""
+    rows = []
+    for n in (6, 12, 24, 48):
+        rows.append(_rtf(resolve(segments=n, duration=duration)) | {"segments": n,
+                                                                     "leg_length": 3.0})
+    for leg in (1.0, 3.0, 6.0, 8.75):
+        rows.append(_rtf(resolve(leg_length=leg, duration=duration)) | {"segments": 12,
+                                                                         "leg_length": leg})
+    return rows
+
+
+def _rtf(cfg: RunConfig) -> dict:
+    sim.run(cfg.replace(sim={"duration": 0.2}))
+    t0 = time.perf_counter()
+    r = sim.run(cfg)
+    wall = time.perf_counter() - t0
+    m, _ = model.build(cfg)
+    return {"realtime_factor": cfg.sim.duration / wall, "nv": m.nv,
+            "us_per_control_step": wall / cfg.sim.steps * 1e6,
+            "status": r.summary["status"]}
+
+
+def format_table(result: dict) -> str:
+    rows = ["scenario  eval(s)  bare(s)  overhead  realtime  dt     evals/s 1w  2w   speedup"]
+    for name in SCENARIOS:
+        r = result[name]
+        rows.append(f"{name:<8s}  {r['evaluation_wall_s']:6.3f}   {r['bare_mj_step_wall_s']:6.3f}"
+                    f"   {r['overhead_ratio']:6.3f}   {r['realtime_factor']:7.1f}x  "
+                    f"{r['physics_dt']:<5g}  {r['throughput_evals_per_s']['1']:6.2f}  "
+                    f"{r['throughput_evals_per_s']['2']:5.2f}  {r['speedup_2_workers']:5.2f}")
+    return "\n".join(rows)
