@@ -287,19 +287,22 @@ def _frame_steps(steps: int, control_dt: float, rate: float | None) -> dict[int,
 
 
 class _Pole:
-    """Fell off: the trunk's centre is farther from the pole axis than any grip allows."""
+    """Fell off: the trunk's centre is farther from the pole axis than any grip allows,
+    or beyond either end of the pole."""
 
     def __init__(self, cfg: RunConfig, m: mujoco.MjModel):
         a = math.radians(cfg.scenario.incline)
         self.axis = np.array([math.cos(a), 0.0, math.sin(a)])
         self.origin = m.geom(names.POLE).pos.copy()
+        self.half = float(m.geom(names.POLE).size[0])
         self.limit = (cfg.scenario.pole_width / 2 * math.sqrt(2) + cfg.body.height
                       + max(cfg.body.leg_lengths) + 2 * cfg.body.point_radius)
 
     def fallen(self, sd: np.ndarray, lay: model.Layout) -> bool:
         rel = sd[lay.front].mean(axis=0) - self.origin
-        off = rel - np.dot(rel, self.axis) * self.axis
-        return float(np.linalg.norm(off)) > self.limit
+        along = float(np.dot(rel, self.axis))
+        off = rel - along * self.axis
+        return float(np.linalg.norm(off)) > self.limit or abs(along) > self.half
 
 
 def _unhealthy(warn: np.ndarray, sd: np.ndarray, qvel: np.ndarray,
