@@ -257,7 +257,8 @@ class Physics:
     """MuJoCo settings and the calibration of SPEC §2's gains onto MJCF (see README).
 
     timestep: physics step (s); must divide sim.control_dt. gravity: downward acceleration.
-    integrator, solver, iterations, ls_iterations, tolerance, cone, impratio: mjOption.
+    integrator, solver, iterations, ls_iterations, tolerance, cone, impratio,
+        noslip_iterations: mjOption (noslip removes the slow creep of soft friction).
     contact_timeconst, contact_dampratio: contact solref; contact_dmin: solimp[0].
     leg_armature, trunk_armature: reflected inertia on leg / inter-segment joints.
     hip_scale, knee_scale: multiply the leg-servo gains of categories 2 and 1 (MuJoCo's
@@ -267,6 +268,8 @@ class Physics:
         category 4.
     muscle_force: the most one muscle pulls or pushes (0: unlimited); the pair's slide
         drive is limited to 2x, its yaw drive to width x this.
+    foot_force_max: the most a foot presses (0: unlimited), as a torque limit of
+        foot_force_max * 0.7 L on the knee servo.
     trunk_joints: the inter-segment joints modelled (slide and yaw always).
     trunk_rot_scale: share of categories 4-5's rotational springs put on the roll and yaw
         hinges (the original's rotational drives act on mass-point orientations, which
@@ -286,6 +289,7 @@ class Physics:
     tolerance: float = 1e-6
     cone: str = "elliptic"
     impratio: float = 1.0
+    noslip_iterations: int = 0
     contact_timeconst: float = 0.04
     contact_dampratio: float = 1.0
     contact_dmin: float = 0.9
@@ -296,6 +300,7 @@ class Physics:
     slide_scale: float = 0.6
     pitch_scale: float = 1.0
     muscle_force: float = 0.0
+    foot_force_max: float = 0.0
     damping_time: float = 0.05
     trunk_joints: tuple[str, ...] = ("slide", "yaw", "pitch")
     trunk_rot_scale: float = 0.3
@@ -310,6 +315,8 @@ class Physics:
         _set(self, "ls_iterations", _num("physics.ls_iterations", self.ls_iterations, 1, 1000,
                                          integer=True))
         _set(self, "tolerance", _num("physics.tolerance", self.tolerance, 0, 1))
+        _set(self, "noslip_iterations", _num("physics.noslip_iterations",
+                                             self.noslip_iterations, 0, 100, integer=True))
         _set(self, "impratio", _num("physics.impratio", self.impratio, 0.01, 1000))
         _set(self, "contact_timeconst", _num("physics.contact_timeconst", self.contact_timeconst,
                                              0, 1, lo_open=True))
@@ -325,6 +332,8 @@ class Physics:
         _set(self, "trunk_rot_scale", _num("physics.trunk_rot_scale", self.trunk_rot_scale,
                                            0, 100))
         _set(self, "muscle_force", _num("physics.muscle_force", self.muscle_force, 0, 1e7))
+        _set(self, "foot_force_max", _num("physics.foot_force_max", self.foot_force_max, 0,
+                                          1e7))
         joints = tuple(self.trunk_joints)
         if not {"slide", "yaw"} <= set(joints) or not set(joints) <= set(TRUNK_JOINTS):
             raise ConfigError("physics.trunk_joints", "must hold slide and yaw, optionally "

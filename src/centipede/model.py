@@ -100,6 +100,7 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
     opt.ls_iterations = phys.ls_iterations
     opt.tolerance = phys.tolerance
     opt.impratio = phys.impratio
+    opt.noslip_iterations = phys.noslip_iterations
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
 
@@ -287,8 +288,11 @@ def _leg(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, b
     hip_b = seg.add_body(name=names.hip(i, side), pos=(0, sign * w / 2, -h / 2),
                          mass=m, ipos=(0, sign * upper, 0), inertia=sphere_inertia,
                          explicitinertial=True)
+    hip_kp, hip_kv = _servo_gains(body.knee_trunk, phys.hip_scale, phys)
+    knee_kp, knee_kv = _servo_gains(body.foot_knee, phys.knee_scale, phys)
+    # servo damping sits on the joint, so it stays implicit when a force limit saturates
     hip_b.add_joint(name=names.hip(i, side), type=mujoco.mjtJoint.mjJNT_HINGE,
-                    axis=(0, 0, sign), armature=phys.leg_armature)
+                    axis=(0, 0, sign), armature=phys.leg_armature, damping=hip_kv)
     hip_b.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=(0, 0, 0, 0, sign * upper, 0),
                    size=(0.05, 0, 0), rgba=LEG_RGBA, **_VISUAL)
     hip_b.add_geom(name=f"{names.hip(i, side)}_point", type=mujoco.mjtGeom.mjGEOM_SPHERE,
@@ -302,21 +306,29 @@ def _leg(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, b
                             quat=(c, sign * s, 0, 0), mass=m, ipos=(0, sign * lower, 0),
                             inertia=sphere_inertia, explicitinertial=True)
     knee_b.add_joint(name=names.knee(i, side), type=mujoco.mjtJoint.mjJNT_HINGE,
-                     axis=(sign, 0, 0), ref=-phi, armature=phys.leg_armature)
+                     axis=(sign, 0, 0), ref=-phi, armature=phys.leg_armature, damping=knee_kv)
     knee_b.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=(0, 0, 0, 0, sign * lower, 0),
                     size=(0.04, 0, 0), rgba=LEG_RGBA, **_VISUAL)
     knee_b.add_geom(name=names.foot(i, side), type=mujoco.mjtGeom.mjGEOM_SPHERE,
                     pos=(0, sign * lower, 0), size=(r, 0, 0), rgba=FOOT_RGBA,
                     friction=(body.foot_friction, 0.005, 0.0001), **_CREATURE)
-    _servo(spec, names.hip(i, side), body.knee_trunk, phys.hip_scale, phys)
-    _servo(spec, names.knee(i, side), body.foot_knee, phys.knee_scale, phys)
+    _servo(spec, names.hip(i, side), hip_kp, 0.0)
+    # the foot presses with at most foot_force_max: a torque limit at the knee
+    _servo(spec, names.knee(i, side), knee_kp, phys.foot_force_max * lower)
 
 
-def _servo(spec: mujoco.MjSpec, joint: str, conn, scale: float, phys) -> None:
-    a = spec.add_actuator(name=joint, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+def _servo_gains(conn, scale: float, phys) -> tuple[float, float]:
     kp = conn.rot_k * scale
-    a.set_to_position(kp=kp, kv=_damp(kp, conn.rot_d * scale, phys))
+    return kp, _damp(kp, conn.rot_d * scale, phys)
+
+
+def _servo(spec: mujoco.MjSpec, joint: str, kp: float, torque_max: float) -> None:
+    a = spec.add_actuator(name=joint, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    a.set_to_position(kp=kp)
     a.ctrllimited = False
+    if torque_max > 0:
+        a.forcelimited = True
+        a.forcerange = (-torque_max, torque_max)
 
 
 @dataclass(frozen=True)

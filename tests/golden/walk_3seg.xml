@@ -41,24 +41,24 @@
       <site name="seg01_bottom" size="0.05" pos="0 0 -0.5"/>
       <body name="seg01_left_hip" pos="0 0.5 -0.5">
         <inertial pos="0 0.6 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-        <joint name="seg01_left_hip"/>
+        <joint name="seg01_left_hip" damping="255"/>
         <geom size="0.05 0.3" pos="0 0.3 0" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
         <geom name="seg01_left_hip_point" size="0.15" pos="0 0.6 0" conaffinity="0" friction="0.7" rgba="0.35 0.22 0.12 1"/>
         <body name="seg01_left_knee" pos="0 0.6 0">
           <inertial pos="0 1.4 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-          <joint name="seg01_left_knee" axis="1 0 0"/>
+          <joint name="seg01_left_knee" damping="105" axis="1 0 0"/>
           <geom size="0.04 0.7" pos="0 0.7 0" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
           <geom name="seg01_left_foot" size="0.15" pos="0 1.4 0" conaffinity="0" friction="5" rgba="0.15 0.15 0.15 1"/>
         </body>
       </body>
       <body name="seg01_right_hip" pos="0 -0.5 -0.5">
         <inertial pos="0 -0.6 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-        <joint name="seg01_right_hip" axis="0 0 -1"/>
+        <joint name="seg01_right_hip" damping="255" axis="0 0 -1"/>
         <geom size="0.05 0.3" pos="0 -0.3 0" quat="0.707107 -0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
         <geom name="seg01_right_hip_point" size="0.15" pos="0 -0.6 0" conaffinity="0" friction="0.7" rgba="0.35 0.22 0.12 1"/>
         <body name="seg01_right_knee" pos="0 -0.6 0">
           <inertial pos="0 -1.4 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-          <joint name="seg01_right_knee" axis="-1 0 0"/>
+          <joint name="seg01_right_knee" damping="105" axis="-1 0 0"/>
           <geom size="0.04 0.7" pos="0 -0.7 0" quat="0.707107 -0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
           <geom name="seg01_right_foot" size="0.15" pos="0 -1.4 0" conaffinity="0" friction="5" rgba="0.15 0.15 0.15 1"/>
         </body>
@@ -91,24 +91,24 @@
         <site name="seg02_bottom" size="0.05" pos="0 0 -0.5"/>
         <body name="seg02_left_hip" pos="0 0.5 -0.5">
           <inertial pos="0 0.6 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-          <joint name="seg02_left_hip"/>
+          <joint name="seg02_left_hip" damping="255"/>
           <geom size="0.05 0.3" pos="0 0.3 0" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
           <geom name="seg02_left_hip_point" size="0.15" pos="0 0.6 0" conaffinity="0" friction="0.7" rgba="0.35 0.22 0.12 1"/>
           <body name="seg02_left_knee" pos="0 0.6 0">
             <inertial pos="0 1.4 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-            <joint name="seg02_left_knee" axis="1 0 0"/>
+            <joint name="seg02_left_knee" damping="105" axis="1 0 0"/>
             <geom size="0.04 0.7" pos="0 0.7 0" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
             <geom name="seg02_left_foot" size="0.15" pos="0 1.4 0" conaffinity="0" friction="5" rgba="0.15 0.15 0.15 1"/>
           </body>
         </body>
         <body name="seg02_right_hip" pos="0 -0.5 -0.5">
           <inertial pos="0 -0.6 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-          <joint name="seg02_right_hip" axis="0 0 -1"/>
+          <joint name="seg02_right_hip" damping="255" axis="0 0 -1"/>
           <geom size="0.05 0.3" pos="0 -0.3 0" quat="0.707107 -0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
           <geom name="seg02_right_hip_point" size="0.15" pos="0 -0.6 0" conaffinity="0" friction="0.7" rgba="0.35 0.22 0.12 1"/>
           <body name="seg02_right_knee" pos="0 -0.6 0">
             <inertial pos="0 -1.4 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-            <joint name="seg02_right_knee" axis="-1 0 0"/>
+            <joint name="seg02_right_knee" damping="105" axis="-1 0 0"/>
             <geom size="0.04 0.7" pos="0 -0.7 0" quat="0.707107 -0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
             <geom name="seg02_right_foot" size="0.15" pos="0 -1.4 0" conaffinity="0" friction="5" rgba="0.15 0.15 0.15 1"/>
           </body>
@@ -141,24 +141,24 @@
         <site name="seg00_bottom" size="0.05" pos="0 0 -0.5"/>
         <body name="seg00_left_hip" pos="0 0.5 -0.5">
           <inertial pos="0 0.6 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-          <joint name="seg00_left_hip"/>
+          <joint name="seg00_left_hip" damping="255"/>
           <geom size="0.05 0.3" pos="0 0.3 0" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
           <geom name="seg00_left_hip_point" size="0.15" pos="0 0.6 0" conaffinity="0" friction="0.7" rgba="0.35 0.22 0.12 1"/>
           <body name="seg00_left_knee" pos="0 0.6 0">
             <inertial pos="0 1.4 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-            <joint name="seg00_left_knee" axis="1 0 0"/>
+            <joint name="seg00_left_knee" damping="105" axis="1 0 0"/>
             <geom size="0.04 0.7" pos="0 0.7 0" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
             <geom name="seg00_left_foot" size="0.15" pos="0 1.4 0" conaffinity="0" friction="5" rgba="0.15 0.15 0.15 1"/>
           </body>
         </body>
         <body name="seg00_right_hip" pos="0 -0.5 -0.5">
           <inertial pos="0 -0.6 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-          <joint name="seg00_right_hip" axis="0 0 -1"/>
+          <joint name="seg00_right_hip" damping="255" axis="0 0 -1"/>
           <geom size="0.05 0.3" pos="0 -0.3 0" quat="0.707107 -0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
           <geom name="seg00_right_hip_point" size="0.15" pos="0 -0.6 0" conaffinity="0" friction="0.7" rgba="0.35 0.22 0.12 1"/>
           <body name="seg00_right_knee" pos="0 -0.6 0">
             <inertial pos="0 -1.4 0" mass="0.05" diaginertia="0.00045 0.00045 0.00045"/>
-            <joint name="seg00_right_knee" axis="-1 0 0"/>
+            <joint name="seg00_right_knee" damping="105" axis="-1 0 0"/>
             <geom size="0.04 0.7" pos="0 -0.7 0" quat="0.707107 -0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="2" rgba="0.35 0.22 0.12 1"/>
             <geom name="seg00_right_foot" size="0.15" pos="0 -1.4 0" conaffinity="0" friction="5" rgba="0.15 0.15 0.15 1"/>
           </body>
@@ -187,18 +187,18 @@
   </tendon>
 
   <actuator>
-    <general name="seg01_left_hip" joint="seg01_left_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100 -255"/>
-    <general name="seg01_left_knee" joint="seg01_left_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100 -105"/>
-    <general name="seg01_right_hip" joint="seg01_right_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100 -255"/>
-    <general name="seg01_right_knee" joint="seg01_right_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100 -105"/>
-    <general name="seg02_left_hip" joint="seg02_left_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100 -255"/>
-    <general name="seg02_left_knee" joint="seg02_left_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100 -105"/>
-    <general name="seg02_right_hip" joint="seg02_right_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100 -255"/>
-    <general name="seg02_right_knee" joint="seg02_right_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100 -105"/>
-    <general name="seg00_left_hip" joint="seg00_left_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100 -255"/>
-    <general name="seg00_left_knee" joint="seg00_left_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100 -105"/>
-    <general name="seg00_right_hip" joint="seg00_right_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100 -255"/>
-    <general name="seg00_right_knee" joint="seg00_right_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100 -105"/>
+    <general name="seg01_left_hip" joint="seg01_left_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100"/>
+    <general name="seg01_left_knee" joint="seg01_left_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100"/>
+    <general name="seg01_right_hip" joint="seg01_right_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100"/>
+    <general name="seg01_right_knee" joint="seg01_right_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100"/>
+    <general name="seg02_left_hip" joint="seg02_left_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100"/>
+    <general name="seg02_left_knee" joint="seg02_left_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100"/>
+    <general name="seg02_right_hip" joint="seg02_right_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100"/>
+    <general name="seg02_right_knee" joint="seg02_right_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100"/>
+    <general name="seg00_left_hip" joint="seg00_left_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100"/>
+    <general name="seg00_left_knee" joint="seg00_left_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100"/>
+    <general name="seg00_right_hip" joint="seg00_right_hip" ctrllimited="false" input="pos" biastype="affine" gainprm="5100" biasprm="0 -5100"/>
+    <general name="seg00_right_knee" joint="seg00_right_knee" ctrllimited="false" input="pos" biastype="affine" gainprm="2100" biasprm="0 -2100"/>
     <general name="conn00_slide_drive" joint="conn00_slide" ctrllimited="false" input="pos" biastype="affine" gainprm="3000" biasprm="0 -3000 -150"/>
     <general name="conn00_yaw_drive" joint="conn00_yaw" ctrllimited="false" input="pos" biastype="affine" gainprm="750" biasprm="0 -750 -37.5"/>
     <general name="conn01_slide_drive" joint="conn01_slide" ctrllimited="false" input="pos" biastype="affine" gainprm="3000" biasprm="0 -3000 -150"/>
