@@ -3,6 +3,9 @@ import os
 import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+# first import of mujoco through the package: without libEGL it disables rendering
+# (video tests then fail with one line) instead of crashing every test module
+import centipede  # noqa: E402,F401
 
 
 @pytest.fixture(scope="session")

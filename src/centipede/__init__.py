@@ -15,7 +15,10 @@ from typing import Any, Mapping
 
 from .config import (Body, ConfigError, Connection, Controller, Physics, RunConfig,
                      Scenario, Sim, from_dict, load_toml, resolve)
-from .sim import Result, run, run_batch
+from .video import import_mujoco as _import_mujoco
+
+_import_mujoco()  # first: a MUJOCO_GL whose library is missing disables rendering, no crash
+from .sim import Result, run, run_batch  # noqa: E402
 
 __all__ = ["Body", "ConfigError", "Connection", "Controller", "Physics", "Result",
            "RunConfig", "Scenario", "Sim", "from_dict", "load_toml", "resolve", "run",
