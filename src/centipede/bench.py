@@ -3,8 +3,8 @@
 For each scenario the same compiled model is stepped twice over the same simulated time:
 once through our runner (controller, sensing, recording, health checks, measures and
 classification included) and once by a bare ``mj_step`` loop that replays the very
-controls the runner computed (rebuilt from its recorded time series), so both follow the
-same trajectory and meet the same contacts. Timings are the median of ``repeat`` runs.
+controls the runner applied, so both follow the same trajectory and meet the same
+contacts (``replay_head_drift`` checks it). Timings are the median of ``repeat`` runs.
 """
 
 from __future__ import annotations
@@ -16,39 +16,13 @@ import time
 import mujoco
 import numpy as np
 
-from . import controller, model, sim
+from . import model, sim
 from .config import RunConfig, resolve
 
 SCENARIOS = {
     "walk": {},
     "climb": {"scenario": "climb", "incline": 90.0, "leg_length": 1.5, "beta": 2.5},
 }
-
-
-def replay_controls(cfg: RunConfig, ts: dict, lay: model.Layout, nu: int) -> np.ndarray:
-    """The ctrl vector of every control step, (T, nu), recomputed from a run's recorded
-    phases, foot forces and the controller's own functions (the runner's exact input)."""
-    p = controller.params([cfg])
-    theta = np.stack([ts["phase_left"], ts["phase_right"]], axis=-1)      # (T, N, 2)
-    force = np.stack([ts["foot_force_left"], ts["foot_force_right"]], axis=-1)
-    t = theta.shape[0]
-    pt = np.repeat(p, t, axis=0)
-    drive = controller.body_drive(force, pt)                              # (T, N-1, 2)
-    w = cfg.controller.window
-    total = np.zeros_like(drive)
-    acc = np.zeros(drive.shape[1:])
-    for k in range(t):                       # the runner's running sum, in its order
-        acc = acc + (drive[k] - (drive[k - w] if k >= w else 0.0))
-        total[k] = acc
-    muscle = cfg.controller.rest_length - total / w
-    hip, knee = controller.leg_targets(theta, pt)
-    u = np.zeros((t, nu))
-    sign, pitch, width = lay.muscle_sign, cfg.body.pitch, cfg.body.width
-    u[:, lay.slide_ctrl] = sign * (0.5 * (muscle[..., 0] + muscle[..., 1]) - pitch)
-    u[:, lay.yaw_ctrl] = sign * (muscle[..., 1] - muscle[..., 0]) / width
-    u[:, lay.hip_ctrl] = hip
-    u[:, lay.knee_ctrl] = knee
-    return u
 
 
 def _bare(m: mujoco.MjModel, u: np.ndarray, nsub: int) -> tuple[float, mujoco.MjData]:
@@ -59,6 +33,11 @@ def _bare(m: mujoco.MjModel, u: np.ndarray, nsub: int) -> tuple[float, mujoco.Mj
         for _ in range(nsub):
             mujoco.mj_step(m, d)
     return time.perf_counter() - t0, d
+
+
+def _axis(cfg: RunConfig) -> np.ndarray:
+    a = np.radians(cfg.scenario.incline)
+    return np.array([np.cos(a), 0.0, np.sin(a)])
 
 
 def _profile(d: mujoco.MjData, steps: int) -> dict[str, float]:
@@ -73,21 +52,25 @@ def _profile(d: mujoco.MjData, steps: int) -> dict[str, float]:
 
 def bench_scenario(cfg: RunConfig, *, repeat: int = 3, batch: int = 8) -> dict:
     sim.run(cfg.replace(sim={"duration": 1.0}))                # compile the kernels
-    walls, res = [], None
+    walls = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        res = sim.run(cfg)
+        sim.run(cfg)
         walls.append(time.perf_counter() - t0)
+    res = sim.run_batch([cfg], record_controls=True)[0]        # untimed: the controls
     m, lay = model.build(cfg)
-    u = replay_controls(cfg, res.timeseries, lay, m.nu)
+    u = res.controls
     bares, d = [], None
     for _ in range(repeat):
         w, d = _bare(m, u, cfg.substeps)
         bares.append(w)
     ours, bare = statistics.median(walls), statistics.median(bares)
-    # the bare replay must meet the same physics: compare the head's final position
-    head = d.sensordata[lay.front[-1]]
-    drift = float(np.linalg.norm(head - res.timeseries["segment_front"][-1, -1]))
+    # the bare replay must meet the same physics: the head's displacement must agree
+    head0 = res.timeseries["segment_front"][0, -1]
+    bare_distance = float(np.linalg.norm(d.sensordata[lay.front[-1]] - head0))
+    drift = abs(bare_distance - res.summary["distance"]) if cfg.scenario.name == "walk" \
+        else abs(float(np.dot(d.sensordata[lay.front[-1]] - head0, _axis(cfg)))
+                 - res.summary["distance"])
     steps = u.shape[0] * cfg.substeps
     cfgs = [cfg.replace(sim={"seed": s}) for s in range(batch)]
     thr = {}

@@ -49,6 +49,8 @@ class Result:
     frames: dict[str, np.ndarray] | None = None
     """With ``frame_rate``: ``t`` [F], ``qpos`` [F, nq] and ``foot_force`` [F, N, 2] at
     every frame time, to render the run afterwards (see ``centipede.video``)."""
+    controls: np.ndarray | None = None
+    """With ``record_controls``: the ctrl vector applied at every control step, [T, nu]."""
 
 
 class _Recorder:
@@ -172,12 +174,14 @@ def run(cfg: RunConfig, *, record: str = "full", frame_rate: float | None = None
 
 
 def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1, record: str = "full",
-              frame_rate: float | None = None) -> list[Result]:
+              frame_rate: float | None = None,
+              record_controls: bool = False) -> list[Result]:
     """Simulate many evaluations together on ``nthread`` native threads.
 
     record: "full" keeps every control step, "tail" only the last 200 (enough for the
     summary). frame_rate: if given, also keep the state at that many frames per
-    simulated second (Result.frames), for videos.
+    simulated second (Result.frames), for videos. record_controls: keep the applied
+    ctrl of every step (Result.controls), to replay a run open-loop (``bench``).
     Each simulation stops early when it goes unstable (status "unstable" with a reason)
     or, climbing, when it falls off the pole (status "fell" with the time); the others
     run on. A simulation's result does not depend on its batch or the thread count.
@@ -222,6 +226,7 @@ def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1, record: str = "ful
     live = list(range(b))
 
     frame_steps = _frame_steps(steps, ref.sim.control_dt, frame_rate)
+    controls = np.zeros((steps, b, models[0].nu)) if record_controls else None
     frames = {"k": [], "qpos": [], "foot_force": []}
 
     def halt(i, k, what, why):
@@ -236,6 +241,8 @@ def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1, record: str = "ful
         row = (k % rec.size) if k >= first_kept else -1
         _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, p, geo,
               *idx, *bufs)
+        if controls is not None:
+            controls[k] = ctrl
         try:
             batch.step(ids=ids, nstep=nsub)
         except mujoco.batch.SimulationError as exc:
@@ -267,6 +274,8 @@ def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1, record: str = "ful
         res = Result(config=cfg, summary=_summary(cfg, ts, head0[i], head1[i], status[i],
                                                   reason[i], int(stop[i]), wall),
                      timeseries=ts)
+        if controls is not None:
+            res.controls = controls[:stop[i], i].copy()
         if frame_steps is not None:
             keep = [j for j, k in enumerate(frames["k"]) if k < stop[i]]
             res.frames = {
