@@ -191,7 +191,9 @@ def cmd_bench(args) -> int:
                 print(f"segments {r['segments']:3d}  leg {r['leg_length']:5.2f}  nv {r['nv']:4d}  "
                       f"{r['us_per_control_step']:7.1f} us/step  {r['realtime_factor']:7.1f}x")
         return 0
-    result = bench.bench(repeat=args.repeat)
+    if not (0.2 <= args.duration <= 10000):
+        raise ConfigError("--duration", f"must be a number in [0.2, 10000], got {args.duration}")
+    result = bench.bench(repeat=args.repeat, duration=args.duration)
     print(json.dumps(result, indent=None if args.json else 2) if args.json
           else bench.format_table(result))
     return 0
@@ -299,9 +301,14 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", action="store_true", help="print the figures as one JSON object")
     b.add_argument("--repeat", type=int, default=3,
                    help="timed repetitions, the median is reported (default 3)")
+    b.add_argument("--duration", type=float, default=100.0,
+                   help="simulated seconds per evaluation (default 100, the paper's)")
     b.add_argument("--scaling", action="store_true",
                    help="instead: real-time factor against segments (6-48) and leg length")
     b.set_defaults(func=cmd_bench)
+
+    from .sweep.cli import register as register_sweeps   # sweep, sweep-status, export, ...
+    register_sweeps(sub)
     return p
 
 

@@ -1,0 +1,28 @@
+"""The benchmark's plumbing (not its speed: speed targets live in `centipede bench`)."""
+
+import json
+import subprocess
+import sys
+
+from centipede import bench, resolve
+
+
+def test_bare_replay_follows_the_same_trajectory():
+    for flat in bench.SCENARIOS.values():
+        r = bench.bench_scenario(resolve(duration=2.0, **flat), repeat=1, batch=2)
+        assert r["replay_head_drift"] == 0.0
+        assert r["overhead_ratio"] > 0 and r["realtime_factor"] > 0
+        assert set(r["throughput_evals_per_s"]) == {"1", "2"}
+        assert r["profile_us_per_step"]["step"] > 0
+
+
+def test_bench_json_keys():
+    p = subprocess.run([sys.executable, "-m", "centipede", "bench", "--json", "--repeat", "1",
+                        "--duration", "1"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    for name in ("walk", "climb"):
+        for key in ("evaluation_wall_s", "bare_mj_step_wall_s", "overhead_ratio",
+                    "realtime_factor", "physics_dt", "throughput_evals_per_s",
+                    "speedup_2_workers"):
+            assert key in out[name], (name, key)
