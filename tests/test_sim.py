@@ -67,9 +67,13 @@ def test_saved_files_load_without_pickle(short, tmp_path):
     assert np.array_equal(ts["phase_left"], r.timeseries["phase_left"])
 
 
-def test_unstable_run_is_reported_not_crashed():
+def test_unstable_run_is_reported_not_crashed(tmp_path, monkeypatch, capfd):
+    monkeypatch.chdir(tmp_path)
     cfg = resolve(duration=20.0).replace(physics={"integrator": "euler", "damping_time": 0.0})
     r = sim.run(cfg)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""                   # MuJoCo's own warning printing is off
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
     s = r.summary
     assert s["status"] == "unstable" and s["reason"]
     assert s["pattern"] is None and s["distance"] is None

@@ -7,6 +7,7 @@ environments and controller parameters may differ (each gets its own compiled mo
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from dataclasses import dataclass, field
@@ -168,6 +169,22 @@ def _models(cfgs: Sequence[RunConfig]):
     return out
 
 
+@contextlib.contextmanager
+def _quiet_mujoco():
+    """MuJoCo's default log handler prints warnings to stdout (breaking --json) and appends
+    them to MUJOCO_LOG.TXT; the runner reads the warning counters itself, so silence it
+    while it runs and restore the caller's settings afterwards."""
+    saved = mujoco.MjLogConfig.get()
+    quiet = mujoco.MjLogConfig.get()
+    quiet.logto_console = False
+    quiet.logto_file = False
+    mujoco.MjLogConfig.set(quiet)
+    try:
+        yield
+    finally:
+        mujoco.MjLogConfig.set(saved)
+
+
 def run(cfg: RunConfig, *, record: str = "full", frame_rate: float | None = None) -> Result:
     """Simulate one evaluation; returns its summary and time series."""
     return run_batch([cfg], record=record, frame_rate=frame_rate)[0]
@@ -188,7 +205,11 @@ def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1, record: str = "ful
     """
     if record not in RECORD_CHOICES:
         raise ValueError(f"record must be one of {RECORD_CHOICES}")
-    cfgs = list(cfgs)
+    with _quiet_mujoco():
+        return _run_batch(list(cfgs), nthread, record, frame_rate, record_controls)
+
+
+def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Result]:
     _check_batchable(cfgs)
     wall0 = time.perf_counter()
     built = _models(cfgs)
