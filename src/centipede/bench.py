@@ -4,7 +4,7 @@ For each scenario the same compiled model is stepped twice over the same simulat
 once through our runner (controller, sensing, recording, health checks, measures and
 classification included) and once by a bare ``mj_step`` loop that replays the very
 controls the runner applied, so both follow the same trajectory and meet the same
-contacts (``replay_head_drift`` checks it). Timings are the median of ``repeat`` runs.
+contacts (``replay_head_drift`` checks it).
 """
 
 from __future__ import annotations
@@ -40,53 +40,53 @@ def _axis(cfg: RunConfig) -> np.ndarray:
     return np.array([np.cos(a), 0.0, np.sin(a)])
 
 
-def _profile(d: mujoco.MjData, steps: int) -> dict[str, float]:
-    """MuJoCo's own stage timers, microseconds per physics step."""
+def _profile(d: mujoco.MjData) -> dict[str, float]:
+    """MuJoCo's own stage timers of the last bare replay, microseconds per call."""
     out = {}
     for name in ("STEP", "POSITION", "VELOCITY", "ACTUATION", "CONSTRAINT", "ADVANCE",
                  "POS_KINEMATICS", "POS_INERTIA", "POS_COLLISION", "POS_MAKE"):
         tm = d.timer[int(getattr(mujoco.mjtTimer, f"mjTIMER_{name}"))]
-        out[name.lower()] = tm.duration / max(steps, 1) * 1e6
+        out[name.lower()] = tm.duration / max(tm.number, 1) * 1e6
     return out
 
 
 def bench_scenario(cfg: RunConfig, *, repeat: int = 3, batch: int = 8) -> dict:
     sim.run(cfg.replace(sim={"duration": 1.0}))                # compile the kernels
-    walls = []
+    res = sim.run_batch([cfg], record_controls=True)[0]        # untimed: the controls
+    m, lay = model.build(cfg)
+    u = res.controls
+    # alternate ours and bare so that both see the same machine load; the ratio is the
+    # median of the per-pair ratios, the times the fastest of each
+    walls, bares, ratios, d = [], [], [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
         sim.run(cfg)
         walls.append(time.perf_counter() - t0)
-    res = sim.run_batch([cfg], record_controls=True)[0]        # untimed: the controls
-    m, lay = model.build(cfg)
-    u = res.controls
-    bares, d = [], None
-    for _ in range(repeat):
         w, d = _bare(m, u, cfg.substeps)
         bares.append(w)
-    ours, bare = statistics.median(walls), statistics.median(bares)
+        ratios.append(walls[-1] / w)
+    ours, bare = min(walls), min(bares)
     # the bare replay must meet the same physics: the head's displacement must agree
     head0 = res.timeseries["segment_front"][0, -1]
-    bare_distance = float(np.linalg.norm(d.sensordata[lay.front[-1]] - head0))
-    drift = abs(bare_distance - res.summary["distance"]) if cfg.scenario.name == "walk" \
-        else abs(float(np.dot(d.sensordata[lay.front[-1]] - head0, _axis(cfg)))
-                 - res.summary["distance"])
-    steps = u.shape[0] * cfg.substeps
+    moved = d.sensordata[lay.front[-1]] - head0
+    along = float(np.linalg.norm(moved)) if not cfg.scenario.climbing \
+        else float(np.dot(moved, _axis(cfg)))
+    drift = abs(along - res.summary["distance"])
     cfgs = [cfg.replace(sim={"seed": s}) for s in range(batch)]
     thr = {}
-    for n in (1, 2):
+    for n in (1, 2, 1, 2):                    # twice each, interleaved; keep the best
         t0 = time.perf_counter()
         sim.run_batch(cfgs, nthread=n, record="tail")
-        thr[n] = batch / (time.perf_counter() - t0)
+        thr[n] = max(thr.get(n, 0.0), batch / (time.perf_counter() - t0))
     return {
         "evaluation_wall_s": ours,
         "bare_mj_step_wall_s": bare,
-        "overhead_ratio": ours / bare,
-        "realtime_factor": cfg.sim.duration / ours,
-        "bare_realtime_factor": cfg.sim.duration / bare,
+        "overhead_ratio": statistics.median(ratios),
+        "realtime_factor": res.summary["simulated"] / ours,
+        "bare_realtime_factor": res.summary["simulated"] / bare,
         "physics_dt": cfg.physics.timestep,
         "control_dt": cfg.sim.control_dt,
-        "simulated_s": cfg.sim.duration,
+        "simulated_s": res.summary["simulated"],
         "nv": m.nv,
         "replay_head_drift": drift,
         "status": res.summary["status"],
@@ -94,7 +94,7 @@ def bench_scenario(cfg: RunConfig, *, repeat: int = 3, batch: int = 8) -> dict:
         "throughput_evals_per_s": {"1": thr[1], "2": thr[2]},
         "speedup_2_workers": thr[2] / thr[1],
         "batch_size": batch,
-        "profile_us_per_step": _profile(d, steps * repeat),
+        "profile_us_per_step": _profile(d),
     }
 
 

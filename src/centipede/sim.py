@@ -29,7 +29,7 @@ _BAD_WARNINGS = {
     int(mujoco.mjtWarning.mjWARN_CONTACTFULL): "contact buffer full",
     int(mujoco.mjtWarning.mjWARN_CNSTRFULL): "constraint buffer full",
 }
-CHECK_EVERY = 25          # control steps between health checks (0.5 s)
+CHECK_EVERY = 50          # control steps between health checks (1 s)
 MAX_SPEED = 500.0         # a joint faster than this (units or rad per s) has blown up
 RECORD_CHOICES = ("full", "tail")
 
@@ -69,7 +69,7 @@ class _Recorder:
     def timeseries(self, sim: int, last: int, control_dt: float) -> dict[str, np.ndarray]:
         """Steps [0, last) of simulation ``sim`` that were kept, as SPEC arrays."""
         start = max(0, last - self.size)
-        rows = np.arange(start, last) % self.size
+        rows = slice(0, last) if last <= self.size else np.arange(start, last) % self.size
         front, back = _segment_points(self.front[rows, sim], self.back[rows, sim])
         return {
             "t": np.arange(start, last) * control_dt,
@@ -150,19 +150,13 @@ def _check_batchable(cfgs: Sequence[RunConfig]) -> None:
                              "timestep, control_dt, duration, window and trunk_joints")
 
 
-# controller and seed fields do not change the compiled model
-_MODEL_NEUTRAL = {"controller": {"variant": "A+C", "beta": 0.0, "sigma_a": 0.0,
-                                 "sigma_t": 0.0, "gamma": 0.0, "omega": 0.0, "c": 0.0,
-                                 "alpha_leg": 0.0, "alpha_foot": 0.0, "rest_length": 1.0},
-                  "sim": {"seed": 0}}
-
-
 def _models(cfgs: Sequence[RunConfig]):
-    """One compiled model per distinct model-relevant config, shared across trials."""
-    cache: dict[str, tuple[mujoco.MjModel, model.Layout]] = {}
+    """One compiled model per distinct model-relevant config (body, scenario, physics and
+    the duration, which sizes the pole), shared across trials and controllers."""
+    cache: dict[tuple, tuple[mujoco.MjModel, model.Layout]] = {}
     out = []
     for c in cfgs:
-        key = c.replace(**_MODEL_NEUTRAL).key()
+        key = (c.body, c.scenario, c.physics, c.sim.duration)
         if key not in cache:
             cache[key] = model.build(c)
         out.append(cache[key])
@@ -250,19 +244,25 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
     controls = np.zeros((steps, b, models[0].nu)) if record_controls else None
     frames = {"k": [], "qpos": [], "foot_force": []}
 
+    stopped = []                      # simulations halted since the last update of ids
+
     def halt(i, k, what, why):
         status[i], reason[i], stop[i] = what, why, k
         head1[i] = sensordata[i, head]
+        stopped.append(i)
 
+    extras = frame_steps is not None or controls is not None
     for k in range(steps):
-        if frame_steps is not None and frame_steps.get(k):
-            frames["k"].append(k)
-            frames["qpos"].append(qpos.copy())
-            frames["foot_force"].append(np.linalg.norm(sensordata[:, lay.foot_force], axis=-1))
+        if extras:
+            if frame_steps is not None and frame_steps.get(k):
+                frames["k"].append(k)
+                frames["qpos"].append(qpos.copy())
+                frames["foot_force"].append(
+                    np.linalg.norm(sensordata[:, lay.foot_force], axis=-1))
         row = (k % rec.size) if k >= first_kept else -1
         _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, p, geo,
               *idx, *bufs)
-        if controls is not None:
+        if extras and controls is not None:
             controls[k] = ctrl
         try:
             batch.step(ids=ids, nstep=nsub)
@@ -279,7 +279,8 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
                 elif poles[i] is not None and poles[i].fallen(sensordata[i], lay):
                     halt(i, k + 1, "fell",
                          f"lost the pole at t={(k + 1) * ref.sim.control_dt:.2f} s")
-        if any(s != "ok" for s in (status[i] for i in live)):
+        if stopped:
+            stopped.clear()
             live = [i for i in live if status[i] == "ok"]
             if not live:
                 break
