@@ -47,3 +47,41 @@ def test_AC_beta3_leg8_in_phase():
     held, counts = _majority(_runs(variant="A+C", beta=3.0, leg_length=8.0),
                              lambda p: p in ("in_phase", "peristaltic"))
     assert held, counts
+
+
+# ---- climbing (issue "The centipede climbs"). These do not hold yet: on the vertical pole
+# every variant peels off within ~15 s at beta 2.5 (see README, "Climbing"). They run and
+# report XFAIL; an XPASS means the grip has been fixed and the marks should go.
+CLIMB_OPEN = pytest.mark.xfail(reason="the grip on the vertical pole fails (README: Climbing)",
+                               strict=False)
+
+
+def _climb(**kw):
+    return _runs(scenario="climb", incline=90.0, leg_length=1.5, **kw)
+
+
+@CLIMB_OPEN
+def test_C_climbs_vertical_pole_farther_than_A():
+    c = _climb(variant="C", beta=2.5)
+    a = _climb(variant="A", beta=2.5)
+    assert all(s["status"] == "ok" for s in c + a), [s["status"] for s in c + a]
+    dc, da = (np.mean([s["distance"] for s in x]) for x in (c, a))
+    assert dc >= 3.0 and dc > da, (dc, da)
+
+
+@CLIMB_OPEN
+def test_nobody_climbs_at_beta0():
+    for v in ("A", "C", "A+C"):
+        runs = _climb(variant=v, beta=0.0)
+        assert all(s["status"] == "ok" for s in runs), (v, [s["status"] for s in runs])
+        assert np.mean([s["distance"] for s in runs]) < 1.0, v
+
+
+@CLIMB_OPEN
+def test_environment_alone_switches_the_gait():
+    walk = _runs(variant="A+C", beta=2.5, leg_length=1.5)
+    held, counts = _majority(walk, lambda p: p.startswith("retrograde"))
+    assert held, counts
+    held, counts = _majority(_climb(variant="A+C", beta=2.5),
+                             lambda p: p in ("in_phase", "peristaltic"))
+    assert held, counts
