@@ -8,6 +8,7 @@ environments and controller parameters may differ (each gets its own compiled mo
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -19,7 +20,7 @@ import numpy as np
 from numba import njit
 
 from . import classify, controller, measures, model, names
-from .config import RunConfig
+from .config import RunConfig, Sim
 
 # mjtWarning entries that mean the state can no longer be trusted
 _BAD_WARNINGS = {
@@ -150,17 +151,20 @@ def _check_batchable(cfgs: Sequence[RunConfig]) -> None:
                              "timestep, control_dt, duration, window and trunk_joints")
 
 
+@functools.lru_cache(maxsize=64)
+def _compiled(body, scenario, physics, duration, control_dt) -> tuple[mujoco.MjModel,
+                                                                      model.Layout]:
+    """The compiled model of a body in an environment. Models are only read while
+    stepping (the batch copies what it changes), so one serves every run that shares
+    the model-relevant config (body, scenario, physics and the duration, which sizes the
+    pole): trials, betas, variants, repeated evaluations."""
+    return model.build(RunConfig(body=body, scenario=scenario, physics=physics,
+                                 sim=Sim(duration=duration, control_dt=control_dt)))
+
+
 def _models(cfgs: Sequence[RunConfig]):
-    """One compiled model per distinct model-relevant config (body, scenario, physics and
-    the duration, which sizes the pole), shared across trials and controllers."""
-    cache: dict[tuple, tuple[mujoco.MjModel, model.Layout]] = {}
-    out = []
-    for c in cfgs:
-        key = (c.body, c.scenario, c.physics, c.sim.duration)
-        if key not in cache:
-            cache[key] = model.build(c)
-        out.append(cache[key])
-    return out
+    return [_compiled(c.body, c.scenario, c.physics, c.sim.duration, c.sim.control_dt)
+            for c in cfgs]
 
 
 @contextlib.contextmanager
