@@ -1,6 +1,5 @@
 """The compiled model matches its config; names, signs and the golden MJCF."""
 
-import math
 import os
 from pathlib import Path
 
@@ -9,7 +8,6 @@ import numpy as np
 import pytest
 
 from centipede import model, names, resolve
-from centipede.config import from_dict
 
 GOLDEN = Path(__file__).parent / "golden"
 

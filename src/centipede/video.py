@@ -497,7 +497,6 @@ def view(cfg: RunConfig) -> float:
     except Exception as exc:  # noqa: BLE001
         raise VideoError(f"cannot open the viewer ({_one_line(exc)})") from None
     ui_threads = [t for t in threading.enumerate() if t not in before]
-    dt = cfg.sim.control_dt
     with handle:
         with handle.lock():
             handle.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
