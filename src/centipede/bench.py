@@ -4,7 +4,9 @@ For each scenario the same compiled model is stepped twice over the same simulat
 once through our runner (controller, sensing, recording, health checks, measures and
 classification included) and once by a bare ``mj_step`` loop that replays the very
 controls the runner applied, so both follow the same trajectory and meet the same
-contacts (``replay_head_drift`` checks it).
+contacts (``replay_head_drift`` checks it). Throughput is measured twice: ``batch``
+evaluations as one ``mujoco.batch`` on 1 and 2 threads, and as 1 and 2 worker processes
+(how ``centipede sweep`` scales out).
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from __future__ import annotations
 import os
 import statistics
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 import mujoco
 import numpy as np
@@ -23,6 +26,14 @@ SCENARIOS = {
     "walk": {},
     "climb": {"scenario": "climb", "incline": 90.0, "leg_length": 1.5, "beta": 2.5},
 }
+
+
+def _warm(cfg: RunConfig) -> None:
+    sim.run(cfg.replace(sim={"duration": 0.1}), record="tail")
+
+
+def _evaluate(cfgs: list[RunConfig]) -> int:
+    return len(sim.run_batch(cfgs, record="tail"))
 
 
 def _bare(m: mujoco.MjModel, u: np.ndarray, nsub: int) -> tuple[float, mujoco.MjData]:
@@ -73,11 +84,17 @@ def bench_scenario(cfg: RunConfig, *, repeat: int = 3, batch: int = 8) -> dict:
         else float(np.dot(moved, _axis(cfg)))
     drift = abs(along - res.summary["distance"])
     cfgs = [cfg.replace(sim={"seed": s}) for s in range(batch)]
-    thr = {}
-    for n in (1, 2, 1, 2):                    # twice each, interleaved; keep the best
-        t0 = time.perf_counter()
-        sim.run_batch(cfgs, nthread=n, record="tail")
-        thr[n] = max(thr.get(n, 0.0), batch / (time.perf_counter() - t0))
+    thr, proc = {}, {}
+    with ProcessPoolExecutor(2, initializer=_warm, initargs=(cfg,)) as pool:
+        list(pool.map(_warm, [cfg, cfg]))     # both workers up and compiled
+        for n in (1, 2, 1, 2):                # twice each, interleaved; keep the best
+            t0 = time.perf_counter()
+            sim.run_batch(cfgs, nthread=n, record="tail")
+            thr[n] = max(thr.get(n, 0.0), batch / (time.perf_counter() - t0))
+            t0 = time.perf_counter()
+            halves = [cfgs] if n == 1 else [cfgs[0::2], cfgs[1::2]]
+            list(pool.map(_evaluate, halves))
+            proc[n] = max(proc.get(n, 0.0), batch / (time.perf_counter() - t0))
     return {
         "evaluation_wall_s": ours,
         "bare_mj_step_wall_s": bare,
@@ -93,6 +110,8 @@ def bench_scenario(cfg: RunConfig, *, repeat: int = 3, batch: int = 8) -> dict:
         "pattern": res.summary["pattern"],
         "throughput_evals_per_s": {"1": thr[1], "2": thr[2]},
         "speedup_2_workers": thr[2] / thr[1],
+        "process_throughput_evals_per_s": {"1": proc[1], "2": proc[2]},
+        "process_speedup_2_workers": proc[2] / proc[1],
         "batch_size": batch,
         "profile_us_per_step": _profile(d),
     }
@@ -133,11 +152,15 @@ def _rtf(cfg: RunConfig) -> dict:
 
 
 def format_table(result: dict) -> str:
-    rows = ["scenario  eval(s)  bare(s)  overhead  realtime  dt     evals/s 1w  2w   speedup"]
+    rows = ["scenario  eval(s)  bare(s)  overhead  realtime  dt     evals/s 1w  2w   speedup"
+            "  processes 1w  2w   speedup"]
     for name in SCENARIOS:
         r = result[name]
         rows.append(f"{name:<8s}  {r['evaluation_wall_s']:6.3f}   {r['bare_mj_step_wall_s']:6.3f}"
                     f"   {r['overhead_ratio']:6.3f}   {r['realtime_factor']:7.1f}x  "
                     f"{r['physics_dt']:<5g}  {r['throughput_evals_per_s']['1']:6.2f}  "
-                    f"{r['throughput_evals_per_s']['2']:5.2f}  {r['speedup_2_workers']:5.2f}")
+                    f"{r['throughput_evals_per_s']['2']:5.2f}  {r['speedup_2_workers']:5.2f}"
+                    f"  {r['process_throughput_evals_per_s']['1']:6.2f}"
+                    f"  {r['process_throughput_evals_per_s']['2']:5.2f}"
+                    f"  {r['process_speedup_2_workers']:5.2f}")
     return "\n".join(rows)
