@@ -9,12 +9,15 @@ from centipede import resolve, results, sim
 from centipede.sim import TIMESERIES_KEYS
 
 
-def test_same_seed_same_arrays_bit_for_bit(short):
-    a = sim.run(short)
-    b = sim.run(short)
+@pytest.mark.parametrize("scenario", ["walk", "climb"])
+def test_same_seed_same_arrays_bit_for_bit(scenario):
+    cfg = resolve(scenario=scenario, duration=4.0, leg_length=1.5 if scenario == "climb" else 3)
+    a = sim.run(cfg)
+    b = sim.run(cfg)
     for k in TIMESERIES_KEYS:
         assert np.array_equal(a.timeseries[k], b.timeseries[k]), k
-    c = sim.run(short.replace(sim={"seed": 1}))
+    assert a.summary["distance"] == b.summary["distance"]
+    c = sim.run(cfg.replace(sim={"seed": 1}))
     assert not np.array_equal(a.timeseries["phase_left"], c.timeseries["phase_left"])
 
 
