@@ -24,7 +24,10 @@ from .config import RunConfig, resolve
 
 SCENARIOS = {
     "walk": {},
-    "climb": {"scenario": "climb", "incline": 90.0, "leg_length": 1.5, "beta": 2.5},
+    # a climb that stays on the vertical pole for the whole 100 s (at beta 2.5 every
+    # variant falls within ~20 s, see README "Climbing"), so a full evaluation is timed
+    "climb": {"scenario": "climb", "incline": 90.0, "leg_length": 1.5, "variant": "C",
+              "beta": 0.0, "seed": 1},
 }
 
 
@@ -99,6 +102,8 @@ def bench_scenario(cfg: RunConfig, *, repeat: int = 3, batch: int = 8) -> dict:
         "evaluation_wall_s": ours,
         "bare_mj_step_wall_s": bare,
         "overhead_ratio": statistics.median(ratios),
+        "overhead_ratio_best": ours / bare,
+        "overhead_ratio_pairs": ratios,
         "realtime_factor": res.summary["simulated"] / ours,
         "bare_realtime_factor": res.summary["simulated"] / bare,
         "physics_dt": cfg.physics.timestep,
