@@ -95,3 +95,14 @@ def test_sweep_extremes_are_stable(variant):
     for kw, r in zip(EXTREMES, sim.run_batch(cfgs, nthread=2, record="tail")):
         assert r.summary["status"] == "ok", (kw, r.summary.get("reason"))
         assert r.summary["pattern"] is not None
+
+
+def test_tail_recording_keeps_the_steps_before_an_early_stop():
+    cfg = resolve(scenario="climb", incline=90.0, fold=0.0, duration=20.0)
+    full = sim.run(cfg)
+    tail = sim.run(cfg, record="tail")
+    assert full.summary["status"] == tail.summary["status"] == "fell"
+    n = len(tail.timeseries["t"])
+    assert 0 < n <= 200
+    for k in TIMESERIES_KEYS:
+        assert np.array_equal(full.timeseries[k][-n:], tail.timeseries[k]), k

@@ -240,7 +240,6 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
     idx = (lay.foot_force, lay.muscle_length, lay.front, lay.back, lay.slide_ctrl,
            lay.yaw_ctrl, lay.muscle_sign, lay.hip_ctrl, lay.knee_ctrl)
     bufs = (rec.theta, rec.front, rec.back, rec.force, rec.length)
-    first_kept = steps - rec.size
     ids = None
     live = list(range(b))
 
@@ -263,7 +262,7 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
                 frames["qpos"].append(qpos.copy())
                 frames["foot_force"].append(
                     np.linalg.norm(sensordata[:, lay.foot_force], axis=-1))
-        row = (k % rec.size) if k >= first_kept else -1
+        row = k % rec.size               # a ring: the last rows before any stop are kept
         _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, p, geo,
               *idx, *bufs)
         if extras and controls is not None:
