@@ -9,6 +9,8 @@ summary number (NaN where a run is not finished), ``status`` and ``pattern`` as 
 
 from __future__ import annotations
 
+import contextlib
+
 from pathlib import Path
 
 import numpy as np
@@ -25,20 +27,24 @@ HALVES = ("front", "back")
 PARTS = ("mixed/front", "mixed/back", "alone/front", "alone/back")
 
 
-def _open(store) -> Store:
-    return store if isinstance(store, Store) else Store(store, create=False)
+@contextlib.contextmanager
+def reading(store):
+    """An open Store for ``store`` (a path or an open Store); closed afterwards only if
+    it was opened here."""
+    st = store if isinstance(store, Store) else Store(store, create=False)
+    try:
+        yield st
+    finally:
+        if st is not store:
+            st.close()
 
 
 def load_dataset(store, experiment: str):
     """The experiment's current grid in ``store`` (a path or an open Store)."""
     import xarray as xr
-    st = _open(store)
-    try:
+    with reading(store) as st:
         spec = st.spec(experiment)
         rows = st.rows(experiment)
-    finally:
-        if st is not store:
-            st.close()
     exp = EXPERIMENTS[experiment]
     shape = spec.shape
     index = [{v: i for i, v in enumerate(spec.variants)}, {b: i for i, b in enumerate(spec.betas)},
@@ -89,8 +95,7 @@ def load_frame(store, experiment: str | None = None):
     column: leg_length, trunk_mass, incline or body), trial, seed, key, status, pattern,
     the summary numbers, reason, attempts, error, finished (unix time)."""
     import pandas as pd
-    st = _open(store)
-    try:
+    with reading(store) as st:
         names = [experiment] if experiment else st.experiments()
         for n in names:
             st.spec(n)                        # a clear error for an experiment not held
@@ -111,9 +116,6 @@ def load_frame(store, experiment: str | None = None):
                            finished=r["finished"])
                 recs.append(rec)
             frames.append(pd.DataFrame.from_records(recs))
-    finally:
-        if st is not store:
-            st.close()
     if not frames:
         return pd.DataFrame()
     df = pd.concat(frames, ignore_index=True)
@@ -171,13 +173,9 @@ def load_series(store, experiment: str = "mixed"):
     mixed/front, mixed/back (the 22-segment body's halves), alone/front, alone/back
     (each half simulated alone). NaN where a run is missing or stopped early."""
     import xarray as xr
-    st = _open(store)
-    try:
+    with reading(store) as st:
         spec = st.spec(experiment)
         got = st.series(experiment)
-    finally:
-        if st is not store:
-            st.close()
     steps = max((len(a["t"]) for _, a in got), default=0)
     shape = (len(spec.variants), len(spec.betas), len(PARTS), spec.trials, steps)
     out = {q: np.full(shape, np.nan) for q in ("ipd_mean", "ipd_std", "cpd_mean", "cpd_std")}

@@ -493,8 +493,7 @@ FINDINGS: list[tuple[str, str, str, str, Callable]] = [
 
 def evaluate(store) -> list[Finding]:
     """Every SPEC §8 finding evaluated from ``store`` (a path or an open Store)."""
-    st = store if isinstance(store, Store) else Store(store, create=False)
-    try:
+    with data.reading(store) as st:
         d = Data(st)
         out = []
         for fid, exp, claim, criterion, fn in FINDINGS:
@@ -505,9 +504,6 @@ def evaluate(store) -> list[Finding]:
             out.append(Finding(fid, exp, claim, criterion, None if holds is None
                                else bool(holds), numbers))
         return out
-    finally:
-        if st is not store:
-            st.close()
 
 
 # --- the report --------------------------------------------------------------------------
@@ -589,8 +585,7 @@ def write(store, out: str | Path, *, command: str | None = None,
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     findings = evaluate(store)
-    st = store if isinstance(store, Store) else Store(store, create=False)
-    try:
+    with data.reading(store) as st:
         d = Data(st)
         grids = sorted({st.spec(n).grid for n in st.experiments()})
         specs = {n: st.spec(n) for n in st.experiments()}
@@ -687,9 +682,6 @@ def write(store, out: str | Path, *, command: str | None = None,
                   "command resumes from the store and recomputes nothing that is finished. "
                   "The criteria above turn the paper's words into tests; their thresholds are "
                   "constants in `centipede/sweep/report.py`.", ""]
-    finally:
-        if st is not store:
-            st.close()
     path = out / "REPORT.md"
     path.write_text("\n".join(lines))
     return path
