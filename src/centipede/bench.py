@@ -19,7 +19,7 @@ from concurrent.futures import ProcessPoolExecutor
 import mujoco
 import numpy as np
 
-from . import model, sim
+from . import measures, model, sim
 from .config import RunConfig, resolve
 
 SCENARIOS = {
@@ -49,11 +49,6 @@ def _bare(m: mujoco.MjModel, u: np.ndarray, nsub: int) -> tuple[float, mujoco.Mj
     return time.perf_counter() - t0, d
 
 
-def _axis(cfg: RunConfig) -> np.ndarray:
-    a = np.radians(cfg.scenario.incline)
-    return np.array([np.cos(a), 0.0, np.sin(a)])
-
-
 def _profile(d: mujoco.MjData) -> dict[str, float]:
     """MuJoCo's own stage timers of the last bare replay, microseconds per call."""
     out = {}
@@ -81,10 +76,10 @@ def bench_scenario(cfg: RunConfig, *, repeat: int = 3, batch: int = 8) -> dict:
         ratios.append(walls[-1] / w)
     ours, bare = min(walls), min(bares)
     # the bare replay must meet the same physics: the head's displacement must agree
-    head0 = res.timeseries["segment_front"][0, -1]
-    moved = d.sensordata[lay.front[-1]] - head0
-    along = float(np.linalg.norm(moved)) if not cfg.scenario.climbing \
-        else float(np.dot(moved, _axis(cfg)))
+    along, _ = measures.displacement(res.timeseries["segment_front"][0, -1],
+                                     d.sensordata[lay.front[-1]],
+                                     climbing=cfg.scenario.climbing,
+                                     incline_deg=cfg.scenario.incline)
     drift = abs(along - res.summary["distance"])
     cfgs = [cfg.replace(sim={"seed": s}) for s in range(batch)]
     thr, proc = {}, {}

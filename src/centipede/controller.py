@@ -148,12 +148,11 @@ def step(theta: np.ndarray, history: np.ndarray, total: np.ndarray, k: int,
 @dataclass
 class State:
     """theta: (B, N, 2) leg phases in [0, 2pi); history: (W, B, N-1, 2) the last W body
-    drives; total: (B, N-1, 2) their sum; k: control steps taken."""
+    drives; total: (B, N-1, 2) their sum. The step index is the caller's loop counter."""
 
     theta: np.ndarray
     history: np.ndarray
     total: np.ndarray
-    k: int = 0
 
 
 def initial_state(seeds: Sequence[int], segments: int, window: int) -> State:

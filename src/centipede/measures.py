@@ -71,6 +71,12 @@ def summarize(ts: dict, *, window: int = SUMMARY_WINDOW) -> dict[str, float]:
     return {k: float(np.mean(v)) for k, v in steps.items()}
 
 
+def up_slope(incline_deg: float) -> np.ndarray:
+    """Unit vector of a pole inclined ``incline_deg`` above the horizontal, heading +x."""
+    a = math.radians(incline_deg)
+    return np.array([math.cos(a), 0.0, math.sin(a)])
+
+
 def displacement(head_start: np.ndarray, head_end: np.ndarray, *, climbing: bool,
                  incline_deg: float) -> tuple[float, float]:
     """(distance, height_gain) of the head's front point. Walking: Euclidean displacement;
@@ -78,6 +84,6 @@ def displacement(head_start: np.ndarray, head_end: np.ndarray, *, climbing: bool
     d = np.asarray(head_end, float) - np.asarray(head_start, float)
     height = float(d[2])
     if climbing:
-        a = math.radians(incline_deg)
-        return float(d[0] * math.cos(a) + d[2] * math.sin(a)), height
+        u = up_slope(incline_deg)
+        return float(d[0] * u[0] + d[2] * u[2]), height
     return float(np.linalg.norm(d)), height

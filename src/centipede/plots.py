@@ -17,6 +17,15 @@ FOOTFALL = "footfall.png"
 PHASES = "phase_differences.png"
 
 
+def save_figure(fig, path: str | Path, *, dpi: int = 110) -> Path:
+    """Write ``fig`` to ``path`` (folders created) and free it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
 def stance(phase: np.ndarray) -> np.ndarray:
     """SPEC §4: a leg is in stance while its phase is in (pi, 2pi)."""
     return phase > math.pi
@@ -44,10 +53,7 @@ def footfall(ts: dict, path: str | Path, *, last: float = 10.0, title: str = "")
     axes[0].set_ylabel("segment")
     fig.suptitle(title or "footfall (black: stance)")
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def phase_differences(ts: dict, path: str | Path, *, title: str = "") -> Path:
@@ -66,10 +72,7 @@ def phase_differences(ts: dict, path: str | Path, *, title: str = "") -> Path:
     axes[1].set_xlabel("time (s)")
     fig.suptitle(title or "phase differences (mean ± std over segments)")
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def run_figures(ts: dict, folder: str | Path, *, title: str = "") -> list[Path]:

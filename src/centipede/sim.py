@@ -290,7 +290,6 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
             ids = np.array(live)
     for i in live:
         head1[i] = sensordata[i, head]
-    state.k = steps
 
     wall = (time.perf_counter() - wall0) / b
     out = []
@@ -325,8 +324,7 @@ class _Pole:
     or beyond either end of the pole."""
 
     def __init__(self, cfg: RunConfig, m: mujoco.MjModel):
-        a = math.radians(cfg.scenario.incline)
-        self.axis = np.array([math.cos(a), 0.0, math.sin(a)])
+        self.axis = measures.up_slope(cfg.scenario.incline)
         self.origin = m.geom(names.POLE).pos.copy()
         self.half = float(m.geom(names.POLE).size[0])
         self.limit = (cfg.scenario.pole_width / 2 * math.sqrt(2) + cfg.body.height

@@ -23,6 +23,7 @@ from matplotlib.colors import ListedColormap  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 from .. import classify  # noqa: E402
+from ..plots import save_figure  # noqa: E402
 from . import data  # noqa: E402
 from .experiments import EXPERIMENTS  # noqa: E402
 
@@ -122,11 +123,7 @@ def heatmaps(store, experiment: str, path: str | Path) -> Path:
     trials = ds.sizes["trial"]
     fig.suptitle(f"Experiment {exp.number}: {exp.title} — grid {ds.attrs['grid']}, "
                  f"{trials} trial{'s' if trials != 1 else ''} per condition", fontsize=11)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def timeseries(store, experiment: str, path: str | Path) -> Path:
@@ -174,11 +171,7 @@ def timeseries(store, experiment: str, path: str | Path) -> Path:
                  f"averaged over {trials} trial{'s' if trials != 1 else ''} "
                  f"(grid {sr.attrs['grid']})", fontsize=11)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def figure(store, experiment: str, path: str | Path) -> Path:
