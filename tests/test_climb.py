@@ -43,6 +43,28 @@ def test_climb_frictions_and_initial_fold():
     assert d.ncon == 0 or d.contact.dist.min() > -1e-3                 # no start overlap
 
 
+def test_climb_contacts_as_the_spec_says():
+    """The contacts MuJoCo makes (not just the geoms): feet grip with friction 5, the
+    trunk slides without friction (its geoms outrank the pole's condim 3)."""
+    cfg = resolve(scenario="climb", incline=0.0, leg_length=1.5, duration=1.0)
+    res = sim.run(cfg, frame_rate=10)
+    m, lay = model.build(cfg)
+    d = mujoco.MjData(m)
+    d.qpos[:] = res.frames["qpos"][-1]
+    mujoco.mj_forward(m, d)
+    feet = set(lay.foot_geom.ravel().tolist())
+    kinds = set()
+    for c in d.contact[:d.ncon]:
+        mine = int(c.geom[0]) if int(c.geom[1]) == m.geom(names.POLE).id else int(c.geom[1])
+        if mine in feet:
+            assert c.dim == 3 and c.friction[0] == 5.0
+            kinds.add("foot")
+        else:
+            assert c.dim == 1, m.geom(mine).name
+            kinds.add("trunk")
+    assert kinds == {"foot", "trunk"}
+
+
 @pytest.mark.parametrize("incline", [0.0, 30.0, 60.0, 90.0, 93.0])
 def test_every_incline_is_stable(incline):
     cfgs = [resolve(scenario="climb", incline=incline, leg_length=1.5, variant=v, beta=2.5,

@@ -129,7 +129,9 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
                        friction=(0.0, 0.005, 0.0001), rgba=(0.55, 0.6, 0.65, 1),
                        solref=solref, solimp=solimp, **_WORLD)
         origin, root_quat = lift, quat
-        trunk_condim = 1                      # trunk <-> pole frictionless [impl]
+        # trunk <-> pole frictionless [impl]: a contact takes the condim and friction of
+        # its higher-priority geom (else the larger of each), so the trunk's win
+        trunk_condim, trunk_priority = 1, 1
     else:
         spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D,
                          builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=256, height=256,
@@ -141,7 +143,7 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
                        solref=solref, solimp=solimp, **_WORLD)
         origin, root_quat = np.zeros(3), np.array([1.0, 0, 0, 0])
         rot = np.eye(3)
-        trunk_condim = 3
+        trunk_condim, trunk_priority = 3, 0
     fold = math.radians(scen.fold) if climb else 0.0
 
     # ---- trunk ---------------------------------------------------------------------
@@ -150,7 +152,7 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
     seg_bodies: dict[int, mujoco.MjsBody] = {}
     trunk_geom = dict(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=(r, 0, 0), rgba=TRUNK_RGBA,
                       friction=(body.trunk_friction, 0.005, 0.0001), condim=trunk_condim,
-                      solref=solref, solimp=solimp, **_CREATURE)
+                      priority=trunk_priority, solref=solref, solimp=solimp, **_CREATURE)
     pts = {"front": (p / 2, 0, 0), "back": (-p / 2, 0, 0), "left": (0, w / 2, 0),
            "right": (0, -w / 2, 0), "top": (0, 0, h / 2), "bottom": (0, 0, -h / 2)}
     order = [root] + list(range(root + 1, n)) + list(range(root - 1, -1, -1))
@@ -298,7 +300,7 @@ def _leg(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, b
     hip_b.add_geom(name=f"{names.hip(i, side)}_point", type=mujoco.mjtGeom.mjGEOM_SPHERE,
                    pos=(0, sign * upper, 0), size=(r, 0, 0), rgba=LEG_RGBA,
                    friction=(body.trunk_friction, 0.005, 0.0001),
-                   condim=1 if climb else 3, **_CREATURE)
+                   condim=1 if climb else 3, priority=1 if climb else 0, **_CREATURE)
     # the knee starts folded (climbing) through the joint's reference angle
     phi = _fold_start(body, leg, scen.pole_width / 2, math.degrees(fold)) if climb else 0.0
     c, s = math.cos(-phi / 2), math.sin(-phi / 2)
