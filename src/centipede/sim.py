@@ -56,32 +56,31 @@ class Result:
 
 
 class _Recorder:
-    """Preallocated per-step buffers for all simulations at once, (T, B, ...); with
-    record="tail" a ring of the last SUMMARY_WINDOW steps."""
+    """Preallocated per-step buffer for all simulations at once, (T, B, N, REC_COLS)
+    (see the REC_* column slices); with record="tail" a ring of the last
+    SUMMARY_WINDOW steps. One array, so that the per-step kernel takes one argument."""
 
     def __init__(self, steps: int, b: int, n: int, record: str):
         self.size = steps if record == "full" else min(steps, measures.SUMMARY_WINDOW)
-        self.theta = np.zeros((self.size, b, n, 2))
-        self.front = np.zeros((self.size, b, n, 3))
-        self.back = np.zeros((self.size, b, n, 3))
-        self.force = np.zeros((self.size, b, n, 2))
-        self.length = np.zeros((self.size, b, n - 1, 2))
+        self.buf = np.zeros((self.size, b, n, REC_COLS))
 
     def timeseries(self, sim: int, last: int, control_dt: float) -> dict[str, np.ndarray]:
         """Steps [0, last) of simulation ``sim`` that were kept, as SPEC arrays."""
         start = max(0, last - self.size)
         rows = slice(0, last) if last <= self.size else np.arange(start, last) % self.size
-        front, back = _segment_points(self.front[rows, sim], self.back[rows, sim])
+        r = self.buf[rows, sim]
+        front, back = _segment_points(r[..., REC_FRONT], r[..., REC_BACK])
+        force, length = r[..., REC_FORCE], r[:, :-1, REC_LENGTH]
         return {
             "t": np.arange(start, last) * control_dt,
-            "phase_left": self.theta[rows, sim, :, 0],
-            "phase_right": self.theta[rows, sim, :, 1],
+            "phase_left": r[..., REC_THETA.start].copy(),
+            "phase_right": r[..., REC_THETA.start + 1].copy(),
             "segment_front": front,
             "segment_back": back,
-            "foot_force_left": self.force[rows, sim, :, 0],
-            "foot_force_right": self.force[rows, sim, :, 1],
-            "actuator_length_left": self.length[rows, sim, :, 0],
-            "actuator_length_right": self.length[rows, sim, :, 1],
+            "foot_force_left": force[..., 0].copy(),
+            "foot_force_right": force[..., 1].copy(),
+            "actuator_length_left": length[..., 0].copy(),
+            "actuator_length_right": length[..., 1].copy(),
         }
 
 
@@ -96,45 +95,73 @@ def _segment_points(front_site: np.ndarray, back_site: np.ndarray):
     return front, back
 
 
+# per-segment columns of the packed index array (see pack_indices) ...
+IX_FOOT, IX_LEN, IX_FRONT, IX_BACK = 0, 6, 8, 11      # foot force: side * 3 + axis
+IX_SLIDE, IX_YAW, IX_SIGN, IX_HIP, IX_KNEE, IX_COLS = 14, 15, 16, 17, 19, 21
+# ... and of the recorder's rows
+REC_THETA, REC_FRONT, REC_BACK = slice(0, 2), slice(2, 5), slice(5, 8)
+REC_FORCE, REC_LENGTH, REC_COLS = slice(8, 10), slice(10, 12), 12
+
+
+def pack_indices(lay: model.Layout) -> np.ndarray:
+    """The layout's index arrays as one (N, IX_COLS) int array, row i = segment i (the
+    connection columns of the last row are unused), so that the kernel takes one
+    argument instead of nine: numba unboxes each array argument on every call."""
+    n = lay.segments
+    ix = np.zeros((n, IX_COLS), dtype=np.int64)
+    ix[:, IX_FOOT:IX_FOOT + 6] = lay.foot_force.reshape(n, 6)
+    ix[:, IX_FRONT:IX_FRONT + 3] = lay.front
+    ix[:, IX_BACK:IX_BACK + 3] = lay.back
+    ix[:, IX_HIP:IX_HIP + 2] = lay.hip_ctrl
+    ix[:, IX_KNEE:IX_KNEE + 2] = lay.knee_ctrl
+    ix[:-1, IX_LEN:IX_LEN + 2] = lay.muscle_length
+    ix[:-1, IX_SLIDE] = lay.slide_ctrl
+    ix[:-1, IX_YAW] = lay.yaw_ctrl
+    ix[:-1, IX_SIGN] = lay.muscle_sign.astype(np.int64)
+    return ix
+
+
 @njit(cache=True)
-def _tick(k, row, sd, ctrl, theta, history, total, p, geo, foot_i, len_i, front_i, back_i,
-          slide_i, yaw_i, sign, hip_i, knee_i, r_theta, r_front, r_back, r_force, r_len):
+def _tick(k, row, sd, ctrl, theta, history, total, p, geo, ix, rec):
     """Sensors -> controller -> actuators for every simulation, and the recorder row
-    (skipped when row < 0). geo: (B, 2) segment pitch and trunk width."""
+    (skipped when row < 0). geo: (B, 2) segment pitch and trunk width; ix: the packed
+    indices (pack_indices); rec: the recorder's buffer."""
     nb, n = theta.shape[0], theta.shape[1]
     force = np.empty((nb, n, 2))
     length = np.empty((nb, n - 1, 2))
     for b in range(nb):
         for i in range(n):
             for s in range(2):
-                fx, fy, fz = sd[b, foot_i[i, s, 0]], sd[b, foot_i[i, s, 1]], sd[b, foot_i[i, s, 2]]
+                c = IX_FOOT + 3 * s
+                fx, fy, fz = sd[b, ix[i, c]], sd[b, ix[i, c + 1]], sd[b, ix[i, c + 2]]
                 force[b, i, s] = math.sqrt(fx * fx + fy * fy + fz * fz)
         for j in range(n - 1):
             for s in range(2):
-                length[b, j, s] = sd[b, len_i[j, s]]
+                length[b, j, s] = sd[b, ix[j, IX_LEN + s]]
     new, muscle, hip, knee = controller.step(theta, history, total, k, force, length, p)
     for b in range(nb):
         pitch, width = geo[b, 0], geo[b, 1]
         for j in range(n - 1):
             ml, mr = muscle[b, j, 0], muscle[b, j, 1]
-            ctrl[b, slide_i[j]] = sign[j] * (0.5 * (ml + mr) - pitch)
-            ctrl[b, yaw_i[j]] = sign[j] * (mr - ml) / width
+            sign = ix[j, IX_SIGN]
+            ctrl[b, ix[j, IX_SLIDE]] = sign * (0.5 * (ml + mr) - pitch)
+            ctrl[b, ix[j, IX_YAW]] = sign * (mr - ml) / width
         for i in range(n):
             for s in range(2):
-                ctrl[b, hip_i[i, s]] = hip[b, i, s]
-                ctrl[b, knee_i[i, s]] = knee[b, i, s]
+                ctrl[b, ix[i, IX_HIP + s]] = hip[b, i, s]
+                ctrl[b, ix[i, IX_KNEE + s]] = knee[b, i, s]
     if row >= 0:
         for b in range(nb):
             for i in range(n):
                 for s in range(2):
-                    r_theta[row, b, i, s] = theta[b, i, s]
-                    r_force[row, b, i, s] = force[b, i, s]
+                    rec[row, b, i, s] = theta[b, i, s]              # REC_THETA
+                    rec[row, b, i, 8 + s] = force[b, i, s]          # REC_FORCE
                 for d in range(3):
-                    r_front[row, b, i, d] = sd[b, front_i[i, d]]
-                    r_back[row, b, i, d] = sd[b, back_i[i, d]]
+                    rec[row, b, i, 2 + d] = sd[b, ix[i, IX_FRONT + d]]
+                    rec[row, b, i, 5 + d] = sd[b, ix[i, IX_BACK + d]]
             for j in range(n - 1):
                 for s in range(2):
-                    r_len[row, b, j, s] = length[b, j, s]
+                    rec[row, b, j, 10 + s] = length[b, j, s]       # REC_LENGTH
     theta[:] = new
 
 
@@ -237,9 +264,7 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
     head0 = sensordata[:, head].copy()
     head1 = head0.copy()
     poles = [_Pole(c, m) if c.scenario.climbing else None for c, m in zip(cfgs, models)]
-    idx = (lay.foot_force, lay.muscle_length, lay.front, lay.back, lay.slide_ctrl,
-           lay.yaw_ctrl, lay.muscle_sign, lay.hip_ctrl, lay.knee_ctrl)
-    bufs = (rec.theta, rec.front, rec.back, rec.force, rec.length)
+    ix = pack_indices(lay)
     ids = None
     live = list(range(b))
 
@@ -264,7 +289,7 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
                     np.linalg.norm(sensordata[:, lay.foot_force], axis=-1))
         row = k % rec.size               # a ring: the last rows before any stop are kept
         _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, p, geo,
-              *idx, *bufs)
+              ix, rec.buf)
         if extras and controls is not None:
             controls[k] = ctrl
         try:

@@ -431,10 +431,8 @@ class Live:
         self._geo = np.array([[cfg.body.pitch, cfg.body.width]])
         self._state = controller.initial_state([cfg.sim.seed], n, cfg.controller.window)
         lay = self.layout
-        self._idx = (lay.foot_force, lay.muscle_length, lay.front, lay.back, lay.slide_ctrl,
-                     lay.yaw_ctrl, lay.muscle_sign, lay.hip_ctrl, lay.knee_ctrl)
-        rec = sim._Recorder(1, 1, n, "full")            # not written: row -1
-        self._bufs = (rec.theta, rec.front, rec.back, rec.force, rec.length)
+        self._ix = sim.pack_indices(lay)
+        self._rec = sim._Recorder(1, 1, n, "full").buf  # not written: row -1
         self._tick = sim._tick
         self.k = 0
 
@@ -450,7 +448,7 @@ class Live:
         import mujoco
         s = self._state
         self._tick(self.k, -1, self.data.sensordata[None], self.data.ctrl[None], s.theta,
-                   s.history, s.total, self._p, self._geo, *self._idx, *self._bufs)
+                   s.history, s.total, self._p, self._geo, self._ix, self._rec)
         mujoco.mj_step(self.model, self.data, nstep=self.cfg.substeps)
         self.k += 1
 
