@@ -131,7 +131,7 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
         origin, root_quat = lift, quat
         # trunk <-> pole frictionless [impl]: a contact takes the condim and friction of
         # its higher-priority geom (else the larger of each), so the trunk's win
-        trunk_condim, trunk_priority = 1, 1
+        body_contact = dict(condim=1, priority=1)
     else:
         spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D,
                          builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=256, height=256,
@@ -143,16 +143,17 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
                        solref=solref, solimp=solimp, **_WORLD)
         origin, root_quat = np.zeros(3), np.array([1.0, 0, 0, 0])
         rot = np.eye(3)
-        trunk_condim, trunk_priority = 3, 0
+        body_contact = dict(condim=3, priority=0)
     fold = math.radians(scen.fold) if climb else 0.0
 
     # ---- trunk ---------------------------------------------------------------------
     z0 = h / 2 + r
     root = n // 2
     seg_bodies: dict[int, mujoco.MjsBody] = {}
+    # the trunk's and knees' contact with the world (the feet's differ)
+    body_contact.update(friction=(body.trunk_friction, 0.005, 0.0001), **_CREATURE)
     trunk_geom = dict(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=(r, 0, 0), rgba=TRUNK_RGBA,
-                      friction=(body.trunk_friction, 0.005, 0.0001), condim=trunk_condim,
-                      priority=trunk_priority, solref=solref, solimp=solimp, **_CREATURE)
+                      solref=solref, solimp=solimp, **body_contact)
     pts = {"front": (p / 2, 0, 0), "back": (-p / 2, 0, 0), "left": (0, w / 2, 0),
            "right": (0, -w / 2, 0), "top": (0, 0, h / 2), "bottom": (0, 0, -h / 2)}
     order = [root] + list(range(root + 1, n)) + list(range(root - 1, -1, -1))
@@ -186,7 +187,8 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
             b.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=(*pts[a], *pts[c]),
                        size=(0.04, 0, 0), rgba=TRUNK_RGBA, **_VISUAL)
         for side, sign in zip(names.SIDES, (1.0, -1.0)):
-            _leg(spec, b, i, side, sign, legs[i], body, phys, fold, climb, scen)
+            _leg(spec, b, i, side, sign, legs[i], body, phys, fold, climb, scen,
+                 body_contact)
 
     # ---- muscles: measured by spatial tendons, actuated in the connection's joints ----
     active = body.body_active
@@ -282,7 +284,7 @@ def _trunk_joints(b, k: int, anchor, body: Body, phys) -> None:
 
 
 def _leg(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, body: Body, phys, fold: float,
-         climb: bool, scen) -> None:
+         climb: bool, scen, knee_contact: dict) -> None:
     w, h, r = body.width, body.height, body.point_radius
     m = body.leg_mass / 2
     upper, lower = 0.3 * leg, 0.7 * leg
@@ -298,9 +300,7 @@ def _leg(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, b
     hip_b.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=(0, 0, 0, 0, sign * upper, 0),
                    size=(0.05, 0, 0), rgba=LEG_RGBA, **_VISUAL)
     hip_b.add_geom(name=f"{names.hip(i, side)}_point", type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                   pos=(0, sign * upper, 0), size=(r, 0, 0), rgba=LEG_RGBA,
-                   friction=(body.trunk_friction, 0.005, 0.0001),
-                   condim=1 if climb else 3, priority=1 if climb else 0, **_CREATURE)
+                   pos=(0, sign * upper, 0), size=(r, 0, 0), rgba=LEG_RGBA, **knee_contact)
     # the knee starts folded (climbing) through the joint's reference angle
     phi = _fold_start(body, leg, scen.pole_width / 2, math.degrees(fold)) if climb else 0.0
     c, s = math.cos(-phi / 2), math.sin(-phi / 2)

@@ -57,8 +57,9 @@ class Result:
 
 class _Recorder:
     """Preallocated per-step buffer for all simulations at once, (T, B, N, REC_COLS)
-    (see the REC_* column slices); with record="tail" a ring of the last
-    SUMMARY_WINDOW steps. One array, so that the per-step kernel takes one argument."""
+    (columns from REC_*; the muscle lengths leave the last segment's unused); with
+    record="tail" a ring of the last SUMMARY_WINDOW steps. One array, so that the
+    per-step kernel takes one argument."""
 
     def __init__(self, steps: int, b: int, n: int, record: str):
         self.size = steps if record == "full" else min(steps, measures.SUMMARY_WINDOW)
@@ -69,18 +70,18 @@ class _Recorder:
         start = max(0, last - self.size)
         rows = slice(0, last) if last <= self.size else np.arange(start, last) % self.size
         r = self.buf[rows, sim]
-        front, back = _segment_points(r[..., REC_FRONT], r[..., REC_BACK])
-        force, length = r[..., REC_FORCE], r[:, :-1, REC_LENGTH]
+        front, back = _segment_points(r[..., REC_FRONT:REC_FRONT + 3],
+                                      r[..., REC_BACK:REC_BACK + 3])
         return {
             "t": np.arange(start, last) * control_dt,
-            "phase_left": r[..., REC_THETA.start].copy(),
-            "phase_right": r[..., REC_THETA.start + 1].copy(),
+            "phase_left": r[..., REC_THETA],
+            "phase_right": r[..., REC_THETA + 1],
             "segment_front": front,
             "segment_back": back,
-            "foot_force_left": force[..., 0].copy(),
-            "foot_force_right": force[..., 1].copy(),
-            "actuator_length_left": length[..., 0].copy(),
-            "actuator_length_right": length[..., 1].copy(),
+            "foot_force_left": r[..., REC_FORCE],
+            "foot_force_right": r[..., REC_FORCE + 1],
+            "actuator_length_left": r[:, :-1, REC_LENGTH],
+            "actuator_length_right": r[:, :-1, REC_LENGTH + 1],
         }
 
 
@@ -98,9 +99,8 @@ def _segment_points(front_site: np.ndarray, back_site: np.ndarray):
 # per-segment columns of the packed index array (see pack_indices) ...
 IX_FOOT, IX_LEN, IX_FRONT, IX_BACK = 0, 6, 8, 11      # foot force: side * 3 + axis
 IX_SLIDE, IX_YAW, IX_SIGN, IX_HIP, IX_KNEE, IX_COLS = 14, 15, 16, 17, 19, 21
-# ... and of the recorder's rows
-REC_THETA, REC_FRONT, REC_BACK = slice(0, 2), slice(2, 5), slice(5, 8)
-REC_FORCE, REC_LENGTH, REC_COLS = slice(8, 10), slice(10, 12), 12
+# ... and first columns of the recorder's (theta and force: side; points: axis)
+REC_THETA, REC_FRONT, REC_BACK, REC_FORCE, REC_LENGTH, REC_COLS = 0, 2, 5, 8, 10, 12
 
 
 def pack_indices(lay: model.Layout) -> np.ndarray:
@@ -154,14 +154,14 @@ def _tick(k, row, sd, ctrl, theta, history, total, p, geo, ix, rec):
         for b in range(nb):
             for i in range(n):
                 for s in range(2):
-                    rec[row, b, i, s] = theta[b, i, s]              # REC_THETA
-                    rec[row, b, i, 8 + s] = force[b, i, s]          # REC_FORCE
+                    rec[row, b, i, REC_THETA + s] = theta[b, i, s]
+                    rec[row, b, i, REC_FORCE + s] = force[b, i, s]
                 for d in range(3):
-                    rec[row, b, i, 2 + d] = sd[b, ix[i, IX_FRONT + d]]
-                    rec[row, b, i, 5 + d] = sd[b, ix[i, IX_BACK + d]]
+                    rec[row, b, i, REC_FRONT + d] = sd[b, ix[i, IX_FRONT + d]]
+                    rec[row, b, i, REC_BACK + d] = sd[b, ix[i, IX_BACK + d]]
             for j in range(n - 1):
                 for s in range(2):
-                    rec[row, b, j, 10 + s] = length[b, j, s]       # REC_LENGTH
+                    rec[row, b, j, REC_LENGTH + s] = length[b, j, s]
     theta[:] = new
 
 
