@@ -43,10 +43,15 @@ def test_climb_frictions_and_initial_fold():
     assert d.ncon == 0 or d.contact.dist.min() > -1e-3                 # no start overlap
 
 
-def test_climb_contacts_as_the_spec_says():
-    """The contacts MuJoCo makes (not just the geoms): feet grip with friction 5, the
-    trunk slides without friction (its geoms outrank the pole's condim 3)."""
+@pytest.mark.parametrize("pole", [None, (0.06, 3.0)])
+def test_climb_contacts_as_the_spec_says(pole):
+    """The contacts MuJoCo makes (not just the geoms): feet grip with friction 5 and the
+    pole's solref, the trunk slides without friction (its geoms outrank the pole's
+    condim 3) and keeps the general contact solref."""
     cfg = resolve(scenario="climb", incline=0.0, leg_length=1.5, duration=1.0)
+    if pole:
+        cfg = cfg.replace(physics={"pole_timeconst": pole[0], "pole_dampratio": pole[1]})
+    phys = cfg.physics
     res = sim.run(cfg, frame_rate=10)
     m, lay = model.build(cfg)
     d = mujoco.MjData(m)
@@ -58,11 +63,20 @@ def test_climb_contacts_as_the_spec_says():
         mine = int(c.geom[0]) if int(c.geom[1]) == m.geom(names.POLE).id else int(c.geom[1])
         if mine in feet:
             assert c.dim == 3 and c.friction[0] == 5.0
+            assert tuple(c.solref) == (phys.pole_timeconst, phys.pole_dampratio)
             kinds.add("foot")
         else:
             assert c.dim == 1, m.geom(mine).name
+            assert tuple(c.solref) == (phys.contact_timeconst, phys.contact_dampratio)
             kinds.add("trunk")
     assert kinds == {"foot", "trunk"}
+
+
+def test_pole_contact_is_climbing_only():
+    """physics.pole_* is an environment setting: the walking model does not change."""
+    walk = resolve()
+    other = walk.replace(physics={"pole_timeconst": 0.06, "pole_dampratio": 3.0})
+    assert model.build_spec(walk).to_xml() == model.build_spec(other).to_xml()
 
 
 @pytest.mark.parametrize("incline", [0.0, 30.0, 60.0, 90.0, 93.0])

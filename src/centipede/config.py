@@ -260,6 +260,10 @@ class Physics:
     integrator, solver, iterations, ls_iterations, tolerance, cone, impratio,
         noslip_iterations: mjOption (noslip removes the slow creep of soft friction).
     contact_timeconst, contact_dampratio: contact solref; contact_dmin: solimp[0].
+    pole_timeconst, pole_dampratio: solref of the feet's contacts with the pole (climbing
+        only; the trunk's and knees' frictionless pole contacts keep contact_*). An
+        environment setting: walking never reads it. The default 0.03 is what these
+        contacts always had: MuJoCo's mix of the pole's 0.04 and the feet's default 0.02.
     leg_armature, trunk_armature: reflected inertia on leg / inter-segment joints.
     hip_scale, knee_scale: multiply the leg-servo gains of categories 2 and 1 (MuJoCo's
         soft contacts scale with effective mass, so PhysX-sized torques on 0.05 feet
@@ -293,6 +297,8 @@ class Physics:
     contact_timeconst: float = 0.04
     contact_dampratio: float = 1.0
     contact_dmin: float = 0.9
+    pole_timeconst: float = 0.03
+    pole_dampratio: float = 1.0
     leg_armature: float = 0.0
     trunk_armature: float = 0.0
     hip_scale: float = 0.6
@@ -323,6 +329,10 @@ class Physics:
         _set(self, "contact_dampratio", _num("physics.contact_dampratio", self.contact_dampratio,
                                              0, 100, lo_open=True))
         _set(self, "contact_dmin", _num("physics.contact_dmin", self.contact_dmin, 0, 0.9999))
+        _set(self, "pole_timeconst", _num("physics.pole_timeconst", self.pole_timeconst,
+                                          0, 1, lo_open=True))
+        _set(self, "pole_dampratio", _num("physics.pole_dampratio", self.pole_dampratio,
+                                          0, 100, lo_open=True))
         _set(self, "leg_armature", _num("physics.leg_armature", self.leg_armature, 0, 100))
         _set(self, "trunk_armature", _num("physics.trunk_armature", self.trunk_armature, 0, 100))
         for name in ("hip_scale", "knee_scale", "slide_scale", "pitch_scale"):

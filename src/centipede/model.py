@@ -124,10 +124,13 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
         # G: frame on the pole's top face, x up-slope; world = rot @ G
         lift = np.array([0.0, 0.0, start * math.sin(math.radians(scen.incline)) + 2.0])
         centre = lift + rot @ np.array([length / 2 - start, 0.0, -half])
+        # foot <-> pole: both geoms carry the pole's solref, so MuJoCo's mix of the two
+        # is exactly the configured one
+        foot_contact = dict(solref=(phys.pole_timeconst, phys.pole_dampratio))
         world.add_geom(name=names.POLE, type=mujoco.mjtGeom.mjGEOM_BOX,
                        size=(length / 2, half, half), pos=centre, quat=quat,
                        friction=(0.0, 0.005, 0.0001), rgba=(0.55, 0.6, 0.65, 1),
-                       solref=solref, solimp=solimp, **_WORLD)
+                       solimp=solimp, **foot_contact, **_WORLD)
         origin, root_quat = lift, quat
         # trunk <-> pole frictionless [impl]: a contact takes the condim and friction of
         # its higher-priority geom (else the larger of each), so the trunk's win
@@ -144,6 +147,7 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
         origin, root_quat = np.zeros(3), np.array([1.0, 0, 0, 0])
         rot = np.eye(3)
         body_contact = dict(condim=3, priority=0)
+        foot_contact = {}                     # the feet keep MuJoCo's default solref
     fold = math.radians(scen.fold) if climb else 0.0
 
     # ---- trunk ---------------------------------------------------------------------
@@ -188,7 +192,7 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
                        size=(0.04, 0, 0), rgba=TRUNK_RGBA, **_VISUAL)
         for side, sign in zip(names.SIDES, (1.0, -1.0)):
             _leg(spec, b, i, side, sign, legs[i], body, phys, fold, climb, scen,
-                 body_contact)
+                 body_contact, foot_contact)
 
     # ---- muscles: measured by spatial tendons, actuated in the connection's joints ----
     active = body.body_active
@@ -284,7 +288,7 @@ def _trunk_joints(b, k: int, anchor, body: Body, phys) -> None:
 
 
 def _leg(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, body: Body, phys, fold: float,
-         climb: bool, scen, knee_contact: dict) -> None:
+         climb: bool, scen, knee_contact: dict, foot_contact: dict) -> None:
     w, h, r = body.width, body.height, body.point_radius
     m = body.leg_mass / 2
     upper, lower = 0.3 * leg, 0.7 * leg
@@ -313,7 +317,8 @@ def _leg(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, b
                     size=(0.04, 0, 0), rgba=LEG_RGBA, **_VISUAL)
     knee_b.add_geom(name=names.foot(i, side), type=mujoco.mjtGeom.mjGEOM_SPHERE,
                     pos=(0, sign * lower, 0), size=(r, 0, 0), rgba=FOOT_RGBA,
-                    friction=(body.foot_friction, 0.005, 0.0001), **_CREATURE)
+                    friction=(body.foot_friction, 0.005, 0.0001), **foot_contact,
+                    **_CREATURE)
     _servo(spec, names.hip(i, side), hip_kp, 0.0)
     # the foot presses with at most foot_force_max: a torque limit at the knee
     _servo(spec, names.knee(i, side), knee_kp, phys.foot_force_max * lower)
