@@ -4,18 +4,19 @@ Slow (tens of 100-s evaluations): marked ``phenomena``; CI runs them.
 """
 
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from centipede import resolve, sim
+from centipede import load_toml, resolve, sim
 
 pytestmark = pytest.mark.phenomena
 SEEDS = range(5)
 
 
-def _runs(**kw):
-    cfgs = [resolve(seed=s, **kw) for s in SEEDS]
+def _runs(base=None, **kw):
+    cfgs = [resolve(base, seed=s, **kw) for s in SEEDS]
     return [r.summary for r in sim.run_batch(cfgs, nthread=2, record="tail")]
 
 
@@ -85,3 +86,19 @@ def test_environment_alone_switches_the_gait():
     held, counts = _majority(_climb(variant="A+C", beta=2.5),
                              lambda p: p in ("in_phase", "peristaltic"))
     assert held, counts
+
+
+# ---- the alternative climbing calibration (configs/climbing.toml; README "Climbing"):
+# what it is documented to do. Not the paper's targets: with it A out-climbs C and the
+# walking phenomena break, which is why it is not the default.
+CLIMBING = Path(__file__).resolve().parents[1] / "configs" / "climbing.toml"
+
+
+def test_climbing_calibration_holds_on_and_gaits_are_the_papers_kinds():
+    base = load_toml(CLIMBING)
+    c = _climb(base=base, variant="C", beta=2.5)
+    assert all(s["status"] == "ok" for s in c), [s.get("reason") for s in c]
+    assert np.mean([s["distance"] for s in c]) >= 10.0, [s["distance"] for s in c]
+    assert all(s["pattern"] == "peristaltic" for s in c), [s["pattern"] for s in c]
+    a = [s for s in _climb(base=base, variant="A", beta=2.5) if s["status"] == "ok"]
+    assert len(a) >= 3 and all(s["pattern"].startswith("retrograde") for s in a), a
