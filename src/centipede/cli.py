@@ -54,7 +54,9 @@ def add_config_flags(p: argparse.ArgumentParser, *, run_flags: bool = True) -> N
                    help="TOML file setting any parameter of SPEC §2-4 (tables body, "
                         "controller, scenario, sim, physics); flags override it")
     g.add_argument("--scenario", choices=("walk", "climb"),
-                   help="environment: flat plane (walk, default) or square pole (climb)")
+                   help="environment: flat plane (walk, default) or square pole (climb; "
+                        "with the default calibration the creature falls off a steep pole, "
+                        "--config configs/climbing.toml holds on: see README, Climbing)")
     g.add_argument("--incline", type=str, metavar="DEG",
                    help="climb: pole angle above the horizontal, 0-93 (default 90)")
     g.add_argument("--leg-length", type=str, metavar="L[,L...]",
