@@ -64,6 +64,17 @@ def test_run_keys_are_config_hashes_and_distinct():
     assert {r.config.sim.seed for r in runs} == {0, 1}
 
 
+def test_a_parameter_added_later_keeps_stored_keys():
+    """Keys of runs stored before physics.pole_* existed (pinned from commit 04b8206)
+    still match at its default, so resuming such a store recomputes nothing; a
+    non-default value is a different run."""
+    from centipede import resolve
+    assert resolve().key() == "b1e5cc24aac6d84dcd30f293b99f6ff5"
+    climb = resolve(scenario="climb", variant="C", beta=2.5, leg_length=1.5, seed=3)
+    assert climb.key() == "e24db45910e86e135bbf554ebe4671b7"
+    assert climb.replace(physics={"pole_dampratio": 3.0}).key() != climb.key()
+
+
 def test_store_loads_without_pickle(tmp_path):
     arrays = {"t": np.arange(3.0), "x": np.ones((3, 2))}
     assert np.array_equal(unpack_arrays(pack_arrays(arrays))["x"], arrays["x"])

@@ -259,7 +259,9 @@ class Physics:
     timestep: physics step (s); must divide sim.control_dt. gravity: downward acceleration.
     integrator, solver, iterations, ls_iterations, tolerance, cone, impratio,
         noslip_iterations: mjOption (noslip removes the slow creep of soft friction).
-    contact_timeconst, contact_dampratio: contact solref; contact_dmin: solimp[0].
+    contact_timeconst, contact_dampratio: solref of the floor, the pole's trunk/knee
+        contacts and the trunk's and knees' geoms (a foot's floor contact mixes it with
+        the foot's MuJoCo default 0.02); contact_dmin: solimp[0].
     pole_timeconst, pole_dampratio: solref of the feet's contacts with the pole (climbing
         only; the trunk's and knees' frictionless pole contacts keep contact_*). An
         environment setting: walking never reads it. The default 0.03 is what these
@@ -382,8 +384,16 @@ class RunConfig:
         return d
 
     def key(self) -> str:
-        """Content hash of the resolved config (seed included): a run's identity."""
-        blob = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        """Content hash of the resolved config (seed included): a run's identity. Fields
+        in ADDED_LATER are left out while at their default, so that a run stored before
+        they existed keeps its key (it is the same run)."""
+        d = self.to_dict()
+        for sec, names in ADDED_LATER.items():
+            defaults = _SECTIONS[sec]()
+            for name in names:
+                if d[sec][name] == getattr(defaults, name):
+                    del d[sec][name]
+        blob = json.dumps(d, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(blob.encode()).hexdigest()[:32]
 
     def replace(self, **sections: Mapping[str, Any]) -> "RunConfig":
@@ -393,6 +403,9 @@ class RunConfig:
 
 _SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim": Sim,
              "physics": Physics}
+# fields added after stores of results were written, by section (see RunConfig.key);
+# a field added later whose default keeps the old behaviour goes here
+ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio")}
 
 
 def _merge(base: dict, over: Mapping) -> dict:

@@ -124,13 +124,14 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
         # G: frame on the pole's top face, x up-slope; world = rot @ G
         lift = np.array([0.0, 0.0, start * math.sin(math.radians(scen.incline)) + 2.0])
         centre = lift + rot @ np.array([length / 2 - start, 0.0, -half])
-        # foot <-> pole: both geoms carry the pole's solref, so MuJoCo's mix of the two
-        # is exactly the configured one
-        foot_contact = dict(solref=(phys.pole_timeconst, phys.pole_dampratio))
+        pole_solref = (phys.pole_timeconst, phys.pole_dampratio)
         world.add_geom(name=names.POLE, type=mujoco.mjtGeom.mjGEOM_BOX,
                        size=(length / 2, half, half), pos=centre, quat=quat,
                        friction=(0.0, 0.005, 0.0001), rgba=(0.55, 0.6, 0.65, 1),
-                       solimp=solimp, **foot_contact, **_WORLD)
+                       solref=pole_solref, solimp=solimp, **_WORLD)
+        # foot <-> pole: the feet carry the pole's solref too, so that MuJoCo's mix of
+        # the pair is exactly the configured one
+        foot_contact = dict(solref=pole_solref)
         origin, root_quat = lift, quat
         # trunk <-> pole frictionless [impl]: a contact takes the condim and friction of
         # its higher-priority geom (else the larger of each), so the trunk's win
