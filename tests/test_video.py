@@ -159,3 +159,45 @@ def test_help_names_the_new_flags():
     for flag in ("--variant", "--beta", "--leg-length", "--duration", "--seed", "--scenario"):
         assert flag in p.stdout
     assert "DIR" in run_cli("plot", "--help").stdout
+
+
+@pytest.mark.parametrize("cls, apis", [
+    ("EGLPlatform", ("egl",)), ("GLXPlatform", ("glx",)),          # PyOpenGL 3.x
+    ("OSMesaPlatform", ("osmesa",)),                                # 3.x and 4.x
+    ("LinuxPlatform", ("egl", "glx")),                              # 4.x: EGL and GLX
+    ("DarwinPlatform", ("darwin",))])
+def test_pyopengl_platform_classes_of_3_and_4(cls, apis):
+    assert video.platform_apis(cls) == apis
+
+
+def test_bound_platform_decides_what_can_render(monkeypatch):
+    """A process whose PyOpenGL is bound to a platform can render only what it serves."""
+    import types
+    for cls, ok, bad in (("LinuxPlatform", "egl", "osmesa"), ("EGLPlatform", "egl", "osmesa"),
+                         ("OSMesaPlatform", "osmesa", "egl")):
+        fake = types.SimpleNamespace(PLATFORM=type(cls, (), {})())
+        monkeypatch.setitem(sys.modules, "OpenGL.platform", fake)
+        monkeypatch.setattr(video, "_libraries_problem", lambda name: "")
+        monkeypatch.setattr(video, "_egl_devices", lambda: (1, ""))
+        assert video._available(ok) == ""
+        assert "already bound" in video._available(bad)
+
+
+@pytest.mark.parametrize("gl", ["egl", "osmesa", None])
+def test_each_backend_renders_or_names_the_cause(tmp_path, gl):
+    """MUJOCO_GL=egl / osmesa / unset each render, or fail with one line naming why; where
+    the backend's libraries are installed it must render."""
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
+    if gl:
+        env["MUJOCO_GL"] = gl
+    out = tmp_path / "v"
+    p = run_cli("run", "--duration", "0.5", "--out", str(out), "--video-size", "64x48",
+                env=env)
+    libs_ok = (video._libraries_problem(gl or "egl") == ""
+               and (gl == "osmesa" or video._egl_devices()[1] == ""))
+    if p.returncode == 0:
+        assert (out / video.VIDEO).is_file()
+    else:
+        line = one_line_error(p, "OpenGL")
+        assert "already bound" not in line, line
+        assert not libs_ok, f"the {gl or 'default'} backend's libraries are here: {line}"

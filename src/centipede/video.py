@@ -44,6 +44,7 @@ MIN_SIZE = 32
 CONTACT_RGBA = (0.10, 0.85, 0.25, 1.0)     # a foot in contact (bright green)
 INSTALL_HINT = ("install an offscreen OpenGL backend (Debian/Ubuntu: sudo apt-get install "
                 "libegl1 libgl1-mesa-dri; or libosmesa6 and MUJOCO_GL=osmesa)")
+_NOT_LIBRARY = ("PyOpenGL is already bound", "PYOPENGL_PLATFORM is")
 _DISABLED = ("disable", "disabled", "off", "false", "0")
 _DEFAULT = ("", "enable", "enabled", "on", "true", "1")
 
@@ -120,17 +121,32 @@ def _egl_devices() -> tuple[int, str]:
         return 0, f"libEGL unusable ({_one_line(exc)})"
 
 
+# PyOpenGL binds one platform class per process; the context APIs each class serves.
+# PyOpenGL 3.x has one class per API; 4.x has one LinuxPlatform for both EGL and GLX
+# (selected by the keys linux, egl, glx, x11, wayland, xwayland) and keeps OSMesa apart.
+_PLATFORM_APIS = {"eglplatform": ("egl",), "glxplatform": ("glx",),
+                  "osmesaplatform": ("osmesa",), "linuxplatform": ("egl", "glx")}
+
+
+def platform_apis(class_name: str) -> tuple[str, ...]:
+    """The context APIs a PyOpenGL platform class (by its name) can serve."""
+    key = class_name.lower()
+    return _PLATFORM_APIS.get(key, (key.removesuffix("platform"),))
+
+
 def _available(name: str) -> str:
     """Why backend ``name`` cannot work ("" if it may)."""
-    bound = sys.modules.get("OpenGL.platform")          # PyOpenGL binds one per process
-    if bound is not None:
-        plat = type(getattr(bound, "PLATFORM", None)).__name__.lower()  # e.g. eglplatform
-        if name not in plat:
-            return f"PyOpenGL is already bound to {plat.removesuffix('platform')}"
+    bound = sys.modules.get("OpenGL.platform")
+    plat = getattr(bound, "PLATFORM", None) if bound is not None else None
+    if plat is not None:
+        apis = platform_apis(type(plat).__name__)
+        if name not in apis:
+            return (f"PyOpenGL is already bound to {'/'.join(apis)} in this process "
+                    f"(set MUJOCO_GL={apis[0]}, or MUJOCO_GL={name} before starting)")
     else:
         chosen = os.environ.get("PYOPENGL_PLATFORM", "").strip().lower()
         if chosen and chosen != name:
-            return f"PYOPENGL_PLATFORM is {chosen!r}"
+            return f"PYOPENGL_PLATFORM is {chosen!r} (unset it, or set MUJOCO_GL={chosen})"
     return _libraries_problem(name) or (_egl_devices()[1] if name == "egl" else "")
 
 
@@ -178,7 +194,10 @@ def backend() -> str:
         mujoco.GLContext = cls
         _BACKEND = name or want or "default"
         return _BACKEND
-    raise VideoError(f"no offscreen OpenGL backend ({'; '.join(failures)}); {INSTALL_HINT}")
+    # the install hint only where a library may be missing, not for a process-state cause
+    hint = any(not f.split(": ", 1)[-1].startswith(_NOT_LIBRARY) for f in failures)
+    raise VideoError(f"no offscreen OpenGL backend ({'; '.join(failures)})"
+                     + (f"; {INSTALL_HINT}" if hint else ""))
 
 
 def parse_size(text: str | None) -> tuple[int, int]:
