@@ -1,0 +1,84 @@
+"""Counts over seeds of the walking phenomena the test suite checks, for one installed
+MuJoCo: the figures to record when the physics engine's version changes.
+
+    python bench/phenomena.py --seeds 10 [--config FILE.toml] [--json]
+
+Each condition prints how many of the seeds show the accepted pattern, the pattern counts
+and the mean distance; also the perturbed physics (solver iterations x2 with tolerance /10;
+the physics timestep halved) with --perturb.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import Counter
+
+import mujoco
+import numpy as np
+
+from centipede import load_toml, resolve, sim
+
+# (name, flat overrides, accepted patterns) -- the walking conditions of tests/test_phenomena.py
+CONDITIONS = [
+    ("A b2 L3 retrograde", dict(variant="A", beta=2.0, leg_length=3.0), ("retrograde",)),
+    ("A b0 L6 direct", dict(variant="A", beta=0.0, leg_length=6.0), ("direct",)),
+    ("C b2 L3 in-phase", dict(variant="C", beta=2.0, leg_length=3.0),
+     ("in_phase", "peristaltic")),
+    ("A+C b3 L8 in-phase", dict(variant="A+C", beta=3.0, leg_length=8.0),
+     ("in_phase", "peristaltic")),
+    ("A+C b2.5 L1.5 retrograde", dict(variant="A+C", beta=2.5, leg_length=1.5),
+     ("retrograde",)),
+]
+PERTURBATIONS = ("nominal", "solver x2, tol /10", "timestep / 2")
+
+
+def _perturbed(base: dict, name: str) -> dict:
+    cfg = resolve(base)
+    phys = dict(base.get("physics", {}))
+    if name == "solver x2, tol /10":
+        phys.update(iterations=2 * cfg.physics.iterations,
+                    tolerance=cfg.physics.tolerance / 10)
+    elif name == "timestep / 2":
+        phys.update(timestep=cfg.physics.timestep / 2)
+    return {**base, "physics": phys}
+
+
+def count(base: dict, seeds: int) -> list[dict]:
+    rows = []
+    for name, over, ok in CONDITIONS:
+        cfgs = [resolve(base, seed=s, **over) for s in range(seeds)]
+        runs = [r.summary for r in sim.run_batch(cfgs, nthread=2, record="tail")]
+        pats = [s["pattern"] or s["status"] for s in runs]
+        rows.append({"condition": name, "hits": sum(str(p).startswith(ok) for p in pats),
+                     "seeds": seeds, "patterns": dict(Counter(pats)),
+                     "distance": round(float(np.mean([s["distance"] for s in runs])), 1)})
+    return rows
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--seeds", type=int, default=10)
+    p.add_argument("--config", help="base config TOML")
+    p.add_argument("--perturb", action="store_true", help="also the perturbed physics")
+    p.add_argument("--json", action="store_true")
+    a = p.parse_args(argv)
+    base = load_toml(a.config) if a.config else {}
+    out = {"mujoco": mujoco.__version__, "seeds": a.seeds, "results": {}}
+    for pert in (PERTURBATIONS if a.perturb else ["nominal"]):
+        out["results"][pert] = count(_perturbed(base, pert), a.seeds)
+    if a.json:
+        print(json.dumps(out, indent=1))
+        return 0
+    print(f"mujoco {out['mujoco']}, seeds 0-{a.seeds - 1}")
+    for pert, rows in out["results"].items():
+        print(f"## {pert}")
+        for r in rows:
+            print(f"  {r['condition']:26s} {r['hits']:2d}/{r['seeds']}  "
+                  f"{r['patterns']}  distance {r['distance']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
