@@ -5,7 +5,9 @@ import pytest
 os.environ.setdefault("MUJOCO_GL", "egl")
 # first import of mujoco through the package: without libEGL it disables rendering
 # (video tests then fail with one line) instead of crashing every test module
-import centipede  # noqa: E402,F401
+from centipede.video import import_mujoco  # noqa: E402
+
+import_mujoco()
 
 
 @pytest.fixture(scope="session")

@@ -51,14 +51,16 @@ def add_config_flags(p: argparse.ArgumentParser, *, run_flags: bool = True) -> N
     """The flags that build a RunConfig (shared by run, view and export-mjcf)."""
     g = p.add_argument_group("model and run (override --config)")
     g.add_argument("--config", metavar="FILE.toml",
-                   help="TOML file setting any parameter of SPEC §2-4 (tables body, "
-                        "controller, scenario, sim, physics); flags override it")
+                   help="TOML file setting any model, controller or run parameter "
+                        "(tables body, controller, scenario, sim, physics; a run's "
+                        "config.toml is one); flags override it")
     g.add_argument("--scenario", choices=("walk", "climb"),
                    help="environment: flat plane (walk, default) or square pole (climb; "
                         "with the default calibration the creature falls off a steep pole, "
-                        "--config configs/climbing.toml holds on: see README, Climbing)")
+                        "--config configs/climbing.toml holds on: see docs/climbing.md)")
     g.add_argument("--incline", type=str, metavar="DEG",
-                   help="climb: pole angle above the horizontal, 0-93 (default 90)")
+                   help="climb only: pole angle above the horizontal, 0-93 (default 90); "
+                        "an error with walk")
     g.add_argument("--leg-length", type=str, metavar="L[,L...]",
                    help="leg length (hip to foot), one number or one per segment tail to "
                         "head, each 0.5-12 (default 3)")
@@ -101,9 +103,14 @@ def config_from_args(args: argparse.Namespace):
 
 
 def _default_out(cfg) -> Path:
-    c = cfg.controller
-    return Path("runs") / (f"{cfg.scenario.name}_{c.variant.replace('+', '')}_beta{c.beta:g}"
-                           f"_seed{cfg.sim.seed}")
+    from .results import default_name
+    return Path("runs") / default_name(cfg)
+
+
+def _mujoco() -> None:
+    """Import mujoco the package's way before any module that needs it (see video.py)."""
+    from .video import import_mujoco
+    import_mujoco()
 
 
 def _print_summary(s: dict, cfg, wrote: list[Path]) -> None:
@@ -127,10 +134,26 @@ def _print_summary(s: dict, cfg, wrote: list[Path]) -> None:
         ("distance", f"{f(s['distance'], '.2f')} units"
          + (f"  ({s['speed']:.3f} units/s)" if s.get("speed") is not None else "")),
         ("height gain", f"{f(s['height_gain'], '.2f')} units"),
-        ("IPD", f"{f(s['ipd_mean'], '+.3f')} ± {f(s['ipd_std'], '.3f')} rad"),
-        ("CPD", f"{f(s['cpd_mean'], '+.3f')} ± {f(s['cpd_std'], '.3f')} rad"),
-        ("undulation", f"{f(s['undulation_mean'], '.2f')} deg"),
-        ("segment length std", f(s["segment_length_std"], ".4f")),
+    ]
+    if s.get("ipd_circ_mean") is not None:
+        rows += [
+            ("IPD", f"{s['ipd_circ_mean']:+.2f} rad  (circular mean, R = "
+                    f"{s['ipd_circ_r']:.2f}; < 0: wave head to tail)"),
+            ("CPD", f"{s['cpd_circ_mean']:+.2f} rad  (circular mean, R = "
+                    f"{s['cpd_circ_r']:.2f}; 0: left and right in phase, ±3.14: anti-phase)"),
+            ("feet in contact", f"{100 * s['feet_in_contact']:.0f} %  (mean share of feet "
+                                "touching)"),
+            ("undulation", f"{f(s['undulation_mean'], '.2f')} deg"),
+            ("segment length std", f(s["segment_length_std"], ".4f")),
+            ("classifier input", f"IPD {s['ipd_mean']:+.3f} ± {s['ipd_std']:.3f}, CPD "
+                                 f"{s['cpd_mean']:+.3f} ± {s['cpd_std']:.3f} rad (linear mean "
+                                 "± std of wrapped angles, as the study defines them)"),
+        ]
+    elif s["status"] == "fell":
+        rows.append(("gait", f"fell at t = {s['simulated']:.2f} s: no gait measured"))
+    elif s["status"] == "unstable":
+        rows.append(("gait", f"unstable at t = {s['simulated']:.2f} s: no gait measured"))
+    rows += [
         ("physics dt", f"{s['physics_dt']:g} s; wall {s['wall_s']:.2f} s "
                        f"({s['simulated'] / max(s['wall_s'], 1e-9):.0f}x real time)"),
     ]
@@ -141,11 +164,19 @@ def _print_summary(s: dict, cfg, wrote: list[Path]) -> None:
 
 
 def cmd_run(args) -> int:
-    from . import plots, results
-    from .sim import run
+    from . import results
     cfg = config_from_args(args)
     out = Path(args.out) if args.out else (None if args.json else _default_out(cfg))
     size = _video_size(args, out)          # checked before simulating
+    state = "new"
+    if out is not None:                    # so is the folder: never replace another run
+        try:
+            state = results.prepare_out(out, cfg, force=args.force)
+        except results.OutputExists as exc:
+            raise UsageError(f"--out: {exc}") from None
+    _mujoco()
+    from . import plots
+    from .sim import run
     res = run(cfg, frame_rate=None if size is None else _video_fps())
     wrote: list[Path] = []
     if out is not None:
@@ -158,6 +189,11 @@ def cmd_run(args) -> int:
         print(json.dumps(res.summary))
     else:
         _print_summary(res.summary, cfg, wrote)
+        if state == "same":
+            print("  (the folder held this same run, same config: rewritten, identical "
+                  "results)")
+        elif state == "replaced":
+            print("  (--force: replaced the different run that was in the folder)")
     return 0
 
 
@@ -167,20 +203,22 @@ def _title(cfg, s) -> str:
 
 
 def cmd_export_mjcf(args) -> int:
-    from .model import build_spec
     cfg = config_from_args(args)
+    _mujoco()
+    from .model import build_spec
     spec = build_spec(cfg)
     path = Path(args.file)
     try:
         path.write_text(spec.to_xml())
     except OSError as exc:
         raise UsageError(f"FILE: cannot write {path}: {exc.strerror}") from None
-    print(f"wrote {path} (timestep {cfg.physics.timestep:g} s; "
-          f"python -m mujoco.viewer --mjcf={path})")
+    print(f"wrote {path} (timestep {cfg.physics.timestep:g} s; no controller: in "
+          f"python -m mujoco.viewer --mjcf={path} it stands still; centipede view walks it)")
     return 0
 
 
 def cmd_bench(args) -> int:
+    _mujoco()
     from . import bench
     if args.repeat < 1:
         raise ConfigError("--repeat", f"must be an integer >= 1, got {args.repeat}")
@@ -264,7 +302,11 @@ def build_parser() -> argparse.ArgumentParser:
                        "summary.json, timeseries.npz, config.toml and figures.")
     add_config_flags(r)
     r.add_argument("--out", metavar="DIR", help="output folder (default: runs/<scenario>_"
-                   "<variant>_beta<beta>_seed<seed>; none with --json unless given)")
+                   "<variant>_beta<beta>_leg<L>_seed<seed>_<hash of the config>; none "
+                   "with --json unless given). A folder holding a different run is "
+                   "refused; the same run again is rewritten (identical results)")
+    r.add_argument("--force", action="store_true",
+                   help="replace the run files of a different run in --out")
     r.add_argument("--json", action="store_true",
                    help="print only the summary as one JSON object on stdout")
     r.add_argument("--video", action="store_true",
@@ -276,9 +318,12 @@ def build_parser() -> argparse.ArgumentParser:
                         "implies --video")
     r.set_defaults(func=cmd_run)
 
-    e = sub.add_parser("export-mjcf", help="write the model as MJCF XML",
+    e = sub.add_parser("export-mjcf", help="write the model as MJCF XML (no controller)",
                        description="Write the compiled model (creature and environment, "
-                       "physics options included) as MJCF, for python -m mujoco.viewer.")
+                       "physics options included) as MJCF. The file carries no "
+                       "controller: in python -m mujoco.viewer nothing drives the legs and the "
+                       "creature stands still; to watch it walk, use "
+                       "centipede view with the same flags.")
     e.add_argument("file", metavar="FILE.xml", help="path of the XML file to write")
     add_config_flags(e, run_flags=False)
     e.set_defaults(func=cmd_export_mjcf)

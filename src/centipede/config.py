@@ -479,9 +479,15 @@ FLAT = {
 }
 
 
+# flat names that mean something only in some scenarios (given for another: an error)
+ONLY_FOR = {"incline": ("climb",), "fold": ("climb",)}
+
+
 def resolve(base: Mapping | None = None, **flat: Any) -> RunConfig:
     """A validated RunConfig from nested ``base`` (e.g. a TOML file's tables) overridden
-    by flat keywords (``beta=3, leg_length=[...]``); None values are ignored."""
+    by flat keywords (``beta=3, leg_length=[...]``); None values are ignored. A flat
+    keyword that has no meaning in the resolved scenario (``incline`` or ``fold`` when
+    walking) is a ConfigError, not silently ignored."""
     over: dict = {}
     for key, value in flat.items():
         if value is None:
@@ -490,4 +496,11 @@ def resolve(base: Mapping | None = None, **flat: Any) -> RunConfig:
             raise ConfigError(key, f"unknown parameter; allowed: {', '.join(FLAT)}")
         sec, name = FLAT[key]
         over.setdefault(sec, {})[name] = list(value) if isinstance(value, tuple) else value
-    return from_dict(_merge(dict(base or {}), over))
+    cfg = from_dict(_merge(dict(base or {}), over))
+    for key, scenarios in ONLY_FOR.items():
+        if flat.get(key) is not None and cfg.scenario.name not in scenarios:
+            sec, name = FLAT[key]
+            raise ConfigError(f"{sec}.{name}", f"has no meaning for scenario "
+                              f"{cfg.scenario.name} (only for {' or '.join(scenarios)}); "
+                              f"give scenario {scenarios[0]} or leave it out")
+    return cfg

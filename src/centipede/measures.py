@@ -65,10 +65,42 @@ def per_step(ts: dict) -> dict[str, np.ndarray]:
     return out
 
 
+def circular(angles: np.ndarray, axis=None) -> tuple[np.ndarray, np.ndarray]:
+    """Circular mean in (-pi, pi] and mean resultant length R in [0, 1] of angles (rad)
+    over ``axis`` (all by default): the angle and length of the mean of the unit vectors
+    e^{i x}. R = 1: all equal; R near 0: spread all round (the mean then says little).
+    Unlike the linear mean of wrapped angles, anti-phase (angles near +-pi) gives a mean
+    near +-pi, not near 0."""
+    z = np.mean(np.exp(1j * np.asarray(angles, float)), axis=axis)
+    return np.angle(z), np.abs(z)
+
+
+def circular_per_step(diff: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-step circular mean and R of phase differences (T, ...) pooled over the rest."""
+    return circular(np.asarray(diff).reshape(diff.shape[0], -1), axis=1)
+
+
+def feet_in_contact(ts: dict) -> np.ndarray:
+    """Per-step share of feet touching anything (recorded contact force > 0), (T,)."""
+    touch = np.concatenate([ts["foot_force_left"], ts["foot_force_right"]], axis=1) > 0
+    return touch.mean(axis=1)
+
+
 def summarize(ts: dict, *, window: int = SUMMARY_WINDOW) -> dict[str, float]:
-    """200-step means of the per-step measures (fewer if the run is shorter)."""
-    steps = per_step({k: v[-window:] for k, v in ts.items() if k != "t"})
-    return {k: float(np.mean(v)) for k, v in steps.items()}
+    """200-step means of the per-step measures (fewer if the run is shorter): the
+    classifier's linear statistics (``ipd_mean`` ... ``segment_length_std``), plus, for
+    people, the circular mean and mean resultant length of IPD and CPD over segments
+    and the window (``ipd_circ_mean``, ``ipd_circ_r``, ``cpd_circ_mean``, ``cpd_circ_r``)
+    and ``feet_in_contact``, the mean share of feet touching (when foot forces are
+    recorded)."""
+    tail = {k: v[-window:] for k, v in ts.items() if k != "t"}
+    out = {k: float(np.mean(v)) for k, v in per_step(tail).items()}
+    for key, fn in (("ipd", ipd), ("cpd", cpd)):
+        mean, r = circular(fn(tail["phase_left"], tail["phase_right"]))
+        out[f"{key}_circ_mean"], out[f"{key}_circ_r"] = float(mean), float(r)
+    if "foot_force_left" in tail:
+        out["feet_in_contact"] = float(np.mean(feet_in_contact(tail)))
+    return out
 
 
 def up_slope(incline_deg: float) -> np.ndarray:

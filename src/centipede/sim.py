@@ -393,7 +393,8 @@ def _summary(cfg, ts, head0, head1, status, reason, stop, wall) -> dict:
         "speed": distance / cfg.sim.duration if ok else None,
     })
     for key in ("ipd_mean", "ipd_std", "cpd_mean", "cpd_std", "undulation_mean",
-                "segment_length_std"):
+                "segment_length_std", "ipd_circ_mean", "ipd_circ_r", "cpd_circ_mean",
+                "cpd_circ_r", "feet_in_contact"):
         out[key] = m.get(key)
     out.update({"simulated": stop * cfg.sim.control_dt, "seed": cfg.sim.seed,
                 "duration": cfg.sim.duration, "physics_dt": cfg.physics.timestep,

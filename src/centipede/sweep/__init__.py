@@ -10,14 +10,31 @@ Pipeline: experiments (grids as data) -> engine (workers, resume, retries) -> st
 (SQLite) -> data (xarray / pandas) -> figures -> report; ``cli`` adds the subcommands.
 """
 
-from __future__ import annotations
+import importlib as _importlib
 
-from .experiments import EXPERIMENTS, GRIDS, Experiment, Spec
-from .engine import SweepResult, open_pool, run
-from .store import Store, StoreError
+# public name -> submodule; loaded on first use (PEP 562), so that the CLI's parser can
+# import the experiments without the engine, the store or the sweep extra's packages
+_FROM = {"EXPERIMENTS": "experiments", "GRIDS": "experiments", "Experiment": "experiments",
+         "Spec": "experiments", "SweepResult": "engine", "open_pool": "engine",
+         "run": "engine", "Store": "store", "StoreError": "store"}
+_SUBMODULES = ("cli", "data", "engine", "experiments", "figures", "report", "store")
+__all__ = sorted([*_FROM, "load_dataset", "load_frame"])
+EXTRA_HINT = "pip install 'centipede[sweep]'"
 
-__all__ = ["EXPERIMENTS", "GRIDS", "Experiment", "Spec", "Store", "StoreError",
-           "SweepResult", "load_dataset", "load_frame", "open_pool", "run"]
+
+def __getattr__(name: str):
+    if name in _FROM:
+        value = getattr(_importlib.import_module(f".{_FROM[name]}", __name__), name)
+    elif name in _SUBMODULES:
+        value = _importlib.import_module(f".{name}", __name__)
+    else:
+        raise AttributeError(f"module 'centipede.sweep' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted({*__all__, *_SUBMODULES})
 
 
 def load_dataset(store, experiment):

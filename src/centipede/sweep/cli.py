@@ -25,6 +25,18 @@ def _usage(message: str) -> Exception:
     return UsageError(message)
 
 
+def _need(*modules: str) -> None:
+    """Import the sweep extra's packages a command uses; one line saying what to install
+    when one is missing (the core install has none of them)."""
+    import importlib
+    for name in modules:
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            raise _usage(f"needs the sweep extra (no module {name!r}): pip install "
+                         "'centipede[sweep]'") from None
+
+
 def _variants(text: str) -> tuple[str, ...]:
     parts = tuple(p.strip() for p in text.split(",") if p.strip())
     if not parts or any(p not in VARIANTS for p in parts) or len(set(parts)) != len(parts):
@@ -111,6 +123,7 @@ def _stop_on_sigterm() -> None:
 
 
 def cmd_sweep(args) -> int:
+    _need(*(() if args.quiet else ("tqdm",)), *(("distributed",) if args.dask else ()))
     from . import engine
     _stop_on_sigterm()
     base = _base(args)
@@ -161,6 +174,8 @@ def cmd_status(args) -> int:
 
 
 def cmd_export(args) -> int:
+    _need("pandas", "xarray", *{"parquet": ("pyarrow",), "netcdf": ("netCDF4",)}.get(
+        args.format, ()))
     from . import data
     from .store import Store, StoreError
     src = _store_path(args.store, must_exist=True)
@@ -196,6 +211,7 @@ def cmd_export(args) -> int:
 
 
 def cmd_figure(args) -> int:
+    _need("pandas", "xarray")
     from . import figures
     from .store import StoreError
     src = _store_path(args.store, must_exist=True)
@@ -211,6 +227,8 @@ def cmd_figure(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
+    _need(*(() if args.quiet else ("tqdm",)), "pandas", "xarray",
+          *(("distributed",) if args.dask else ()))
     from . import report
     _stop_on_sigterm()
     t0 = time.perf_counter()

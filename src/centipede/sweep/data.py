@@ -20,7 +20,8 @@ from .experiments import EXPERIMENTS
 from .store import Store
 
 NUMBERS = ("distance", "height_gain", "speed", "ipd_mean", "ipd_std", "cpd_mean", "cpd_std",
-           "undulation_mean", "segment_length_std", "simulated", "wall_s")
+           "undulation_mean", "segment_length_std", "ipd_circ_mean", "ipd_circ_r",
+           "cpd_circ_mean", "cpd_circ_r", "feet_in_contact", "simulated", "wall_s")
 HALF_NUMBERS = ("ipd_mean", "ipd_std", "cpd_mean", "cpd_std", "undulation_mean",
                 "segment_length_std")
 HALVES = ("front", "back")
