@@ -224,7 +224,7 @@ except SystemExit:
     pass
 heavy = sorted({m.split('.')[0] for m in sys.modules} & {'mujoco', 'numba', 'matplotlib',
                'numpy', 'dask', 'distributed', 'xarray', 'pandas', 'pyarrow', 'netCDF4'})
-print(','.join(heavy))
+print('HEAVY=' + ','.join(heavy))
 """
 
 
@@ -233,7 +233,7 @@ def test_help_imports_nothing_heavy(argv):
     p = subprocess.run([sys.executable, "-c", _PROBE, *argv], capture_output=True,
                        text=True, timeout=60)
     assert p.returncode == 0, p.stderr
-    assert p.stdout.strip().splitlines()[-1] == ""
+    assert p.stdout.strip().splitlines()[-1] == "HEAVY=", p.stdout[-300:]
 
 
 def test_help_latency_within_5x_of_bare_argparse():
@@ -299,6 +299,7 @@ def test_core_commands_work_without_the_sweep_extra(tmp_path):
 
 @pytest.mark.parametrize("args", [
     ("sweep", "leg-length", "--store", "s.db"),
+    ("sweep", "mass", "--quiet", "--store", "s.db"),
     ("reproduce", "--grid", "quick"),
     ("export", "--store", "s.db", "--format", "csv"),
     ("figure", "leg-length", "--store", "s.db"),

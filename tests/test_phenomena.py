@@ -51,9 +51,9 @@ def test_AC_beta3_leg8_in_phase():
 
 
 # ---- climbing (issue "The centipede climbs"). These do not hold yet: on the vertical pole
-# every variant peels off within ~15 s at beta 2.5 (see README, "Climbing"). They run and
+# every variant peels off within ~15 s at beta 2.5 (see docs/climbing.md). They run and
 # report XFAIL; an XPASS means the grip has been fixed and the marks should go.
-CLIMB_OPEN = pytest.mark.xfail(reason="the grip on the vertical pole fails (README: Climbing)",
+CLIMB_OPEN = pytest.mark.xfail(reason="the grip on the vertical pole fails (docs/climbing.md)",
                                strict=False)
 
 
@@ -88,7 +88,7 @@ def test_environment_alone_switches_the_gait():
     assert held, counts
 
 
-# ---- the alternative climbing calibration (configs/climbing.toml; README "Climbing"):
+# ---- the alternative climbing calibration (configs/climbing.toml; docs/climbing.md):
 # what it is documented to do. Not the paper's targets: with it A out-climbs C and the
 # walking phenomena break, which is why it is not the default.
 CLIMBING = Path(__file__).resolve().parents[1] / "configs" / "climbing.toml"

@@ -114,6 +114,8 @@ def test_quick_sweep_status_export_figure(tmp_path):
     assert ds.sizes == {"variant": 2, "beta": 4, "trunk_mass": 4, "trial": 1}
     assert np.isfinite(ds["distance"].values).all()
     assert set(np.unique(ds["status"].values)) == {"ok"}
+    assert np.isfinite(ds["cpd_circ_mean"].values).all()        # people's statistics too
+    assert (ds["feet_in_contact"].values >= 0).all() and ds.attrs["base_config"] == "{}"
 
     import pandas as pd
     import xarray as xr
@@ -403,6 +405,7 @@ def test_reproduce_quick_writes_report_and_figures(tmp_path):
     for fid, *_ in report.FINDINGS:
         assert f"| {fid} |" in text
     assert "centipede reproduce --grid quick" in text and "wall time" in text
+    assert "- cost of the whole reproduction: " in text and "of sweep wall time" in text
     with Store(out / "store.db", create=False) as st:
         assert set(st.experiments()) == set(EXPERIMENTS)
         assert st.counts()["pending"] == 0
@@ -426,3 +429,14 @@ def test_classify_patterns_named_in_figures():
     from centipede.sweep import figures
     assert set(figures.LABELS) == set(classify.PATTERNS)
     assert len(figures.PATTERN_COLOURS) == len(classify.PATTERNS)
+
+
+def test_figure_title_names_a_non_default_calibration():
+    class Ds:
+        attrs = {"base_config": json.dumps({"physics": {"pitch_scale": 15.0,
+                                                        "pole_dampratio": 3.0}})}
+    line = figures._calibration_line(Ds())
+    assert "NOT the default calibration" in line
+    assert "physics.pitch_scale = 15" in line and "physics.pole_dampratio = 3" in line
+    Ds.attrs = {"base_config": "{}"}
+    assert figures._calibration_line(Ds()) == ""

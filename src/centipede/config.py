@@ -73,7 +73,7 @@ class Connection:
 
     linear_k: force per unit length; linear_d: force per unit speed;
     rot_k: torque per radian; rot_d: torque per rad/s. How each category maps onto MJCF
-    elements is documented in ``model.py`` and the README's design notes.
+    elements is documented in ``model.py`` and docs/design.md.
     """
 
     linear_k: float
@@ -254,7 +254,7 @@ class Sim:
 
 @dataclass(frozen=True, kw_only=True)
 class Physics:
-    """MuJoCo settings and the calibration of SPEC §2's gains onto MJCF (see README).
+    """MuJoCo settings and the calibration of SPEC §2's gains onto MJCF (docs/calibration.md).
 
     timestep: physics step (s); must divide sim.control_dt. gravity: downward acceleration.
     integrator, solver, iterations, ls_iterations, tolerance, cone, impratio,

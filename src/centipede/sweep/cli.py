@@ -108,7 +108,7 @@ def _run_flags(p: argparse.ArgumentParser, *, variants: bool = True) -> None:
                    help="local worker processes (default: all cores); ignored with --dask")
     g.add_argument("--dask", metavar="ADDRESS",
                    help="run on a dask.distributed cluster: scheduler address "
-                        "(tcp://host:8786) or scheduler file (*.json); see README for SLURM")
+                        "(tcp://host:8786) or scheduler file (*.json); see docs/sweeps.md for SLURM")
     g.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
 
 
@@ -123,7 +123,7 @@ def _stop_on_sigterm() -> None:
 
 
 def cmd_sweep(args) -> int:
-    _need(*(() if args.quiet else ("tqdm",)), *(("distributed",) if args.dask else ()))
+    _need("tqdm", *(("distributed",) if args.dask else ()))
     from . import engine
     _stop_on_sigterm()
     base = _base(args)
@@ -227,8 +227,7 @@ def cmd_figure(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
-    _need(*(() if args.quiet else ("tqdm",)), "pandas", "xarray",
-          *(("distributed",) if args.dask else ()))
+    _need("tqdm", "pandas", "xarray", *(("distributed",) if args.dask else ()))
     from . import report
     _stop_on_sigterm()
     t0 = time.perf_counter()
@@ -255,7 +254,7 @@ def register(sub) -> None:
                                            for e in EXPERIMENTS.values()))
 
     s = sub.add_parser("sweep", help="run (or resume) one of the paper's experiments",
-                       description="Run the grid of one of SPEC §7's experiments into a "
+                       description="Run the grid of one of the paper's four experiments into a "
                        "SQLite store, resuming whatever is already there: finished runs are "
                        "never recomputed; a run whose worker dies is recorded failed and "
                        "retried once. Exit status 1 if runs are left pending.")
@@ -309,7 +308,7 @@ def register(sub) -> None:
 
     r = sub.add_parser("reproduce", help="run all four experiments and write REPORT.md",
                        description="Run Exp. 1-4 into one store (resuming), draw their "
-                       "figures and write REPORT.md with SPEC §8's findings evaluated from "
+                       "figures and write REPORT.md with the paper's findings evaluated from "
                        "the results.")
     _run_flags(r, variants=False)
     r.add_argument("--out", default="reproduction", metavar="DIR",

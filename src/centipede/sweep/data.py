@@ -10,6 +10,7 @@ summary number (NaN where a run is not finished), ``status`` and ``pattern`` as 
 from __future__ import annotations
 
 import contextlib
+import json
 
 from pathlib import Path
 
@@ -87,7 +88,9 @@ def load_dataset(store, experiment: str):
     attrs = {"experiment": experiment, "number": exp.number, "title": exp.title,
              "grid": spec.grid, "duration": spec.duration, "axis": exp.axis,
              "axis_label": exp.axis_label, "scenario": exp.fixed.get("scenario", "walk"),
-             "store": str(Path(st.path))}
+             "store": str(Path(st.path)),
+             # the grid's base config (--config): "{}" when it ran the default calibration
+             "base_config": json.dumps(spec.base, sort_keys=True)}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 

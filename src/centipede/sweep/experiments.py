@@ -33,8 +33,9 @@ class Grid:
 
 
 _FULL = tuple(range(32))
-# medium and quick keep the ends of every axis (beta 0 and 3.1, the shortest and longest
-# legs, the vertical pole); the leg axis keeps 1.5, the climbing body (SPEC §8)
+# medium (and full) keep both ends of every axis; quick keeps beta 0 and 3.1 and the mass
+# ends, but its legs start at 1.5 (the climbing body, kept by medium too) and its
+# inclines stop at 90 (the vertical pole), not at 1 and 93
 _BETA_MEDIUM = (0, 4, 9, 13, 18, 22, 27, 31)                   # 0 .4 .9 1.3 1.8 2.2 2.7 3.1
 _BETA_QUICK = (0, 9, 22, 31)                                   # 0 .9 2.2 3.1
 

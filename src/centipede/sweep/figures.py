@@ -110,7 +110,7 @@ def heatmaps(store, experiment: str, path: str | Path) -> Path:
             top.set_ylabel("β  (distance)")
             bottom.set_ylabel("β  (pattern)")
     what = "up-slope distance" if exp.climbing else "distance"
-    fig.subplots_adjust(left=0.08, right=0.88, top=0.9, bottom=0.2, hspace=0.28, wspace=0.08)
+    fig.subplots_adjust(left=0.08, right=0.88, top=0.88, bottom=0.2, hspace=0.28, wspace=0.08)
     box = axes[0, -1].get_position()
     cb = fig.colorbar(im, cax=fig.add_axes((0.9, box.y0, 0.015, box.height)))
     cb.set_label(f"mean {what} in {ds.attrs['duration']:g} s")
@@ -122,8 +122,26 @@ def heatmaps(store, experiment: str, path: str | Path) -> Path:
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8, frameon=False)
     trials = ds.sizes["trial"]
     fig.suptitle(f"Experiment {exp.number}: {exp.title} — grid {ds.attrs['grid']}, "
-                 f"{trials} trial{'s' if trials != 1 else ''} per condition", fontsize=11)
+                 f"{trials} trial{'s' if trials != 1 else ''} per condition"
+                 + _calibration_line(ds), fontsize=11)
     return save_figure(fig, path)
+
+
+def _calibration_line(ds) -> str:
+    """A second title line naming the grid's base config when it is not the default
+    calibration, so that a figure never passes for the default's."""
+    import json
+    flat = []
+
+    def walk(d, prefix=""):
+        for k, v in sorted(d.items()):
+            if isinstance(v, dict):
+                walk(v, f"{prefix}{k}.")
+            else:
+                flat.append(f"{prefix}{k} = {v:g}" if isinstance(v, float)
+                            else f"{prefix}{k} = {v}")
+    walk(json.loads(ds.attrs.get("base_config", "{}")))
+    return ("\nNOT the default calibration: base config " + ", ".join(flat)) if flat else ""
 
 
 def timeseries(store, experiment: str, path: str | Path) -> Path:

@@ -521,14 +521,30 @@ def _machine() -> str:
 
 
 def _sessions_text(st: Store, name: str) -> str:
-    ss = [s for s in st.sessions(name) if s["ended"]]
+    ss = [s for s in st.sessions(name) if s["ended"] and s["computed"]]
     if not ss:
-        return "no finished sweep session"
+        return "no finished sweep session that computed runs"
     wall = sum(s["ended"] - s["started"] for s in ss)
     comp = sum(s["computed"] for s in ss)
     last = ss[-1]
     return (f"{comp} runs computed in {len(ss)} session(s), {wall:.0f} s of wall time "
             f"(last: {last['backend']}, {last['workers']} worker(s))")
+
+
+def _total_cost(st: Store, names) -> str:
+    """What computing every run in the store took: all sweep sessions of its grids."""
+    ss = [s for n in names for s in st.sessions(n) if s["ended"] and s["computed"]]
+    if not ss:
+        return "no finished sweep session that computed runs is recorded"
+    wall = sum(s["ended"] - s["started"] for s in ss)
+    comp = sum(s["computed"] for s in ss)
+    total = sum(st.counts(n)["total"] for n in names)
+    again = (f" (the store holds {total} runs; {comp - total} computations were repeats, "
+             "e.g. runs reset after a model change)" if comp > total else "")
+    workers = sorted({s["workers"] for s in ss})
+    return (f"{wall:.0f} s ({wall / 60:.1f} min) of sweep wall time with "
+            f"{'/'.join(str(w) for w in workers)} worker(s): {comp} runs computed in "
+            f"{len(ss)} session(s){again}")
 
 
 def _md(s: str) -> str:
@@ -597,21 +613,25 @@ def write(store, out: str | Path, *, command: str | None = None,
             "# Reproduction report",
             "",
             f"Norstein et al., *Behaviour diversity in a walking and climbing centipede-like "
-            f"virtual creature*: SPEC §7's experiments on grid **{', '.join(grids)}** and "
-            f"SPEC §8's findings, each evaluated automatically from the stored results.",
+            f"virtual creature*: the paper's four experiments on grid "
+            f"**{', '.join(grids)}** and the findings the paper states about them, each "
+            f"evaluated automatically from the stored results.",
             "",
             f"- generated: {_dt.datetime.now().astimezone().strftime('%Y-%m-%d %H:%M %Z')}",
             f"- machine: {_machine()}",
         ]
         if command:
             lines.append(f"- command: `{command}`")
+        lines.append(f"- cost of the whole reproduction: {_total_cost(st, specs)}")
         if wall_s is not None:
             total = sum(st.counts(n)["total"] for n in specs)
-            rate = (f"; it computed {computed} of the {total} runs "
-                    f"({computed / wall_s:.2f} runs/s)" if computed is not None and wall_s > 0
-                    else "")
-            lines.append(f"- wall time of that command: {wall_s:.0f} s ({wall_s / 60:.1f} min)"
-                         + rate)
+            rate = (f"; it computed {computed} of the {total} runs"
+                    + (f" ({computed / wall_s:.2f} runs/s)" if computed and wall_s > 0 else "")
+                    if computed is not None else "")
+            resumed = (", the rest were already in the store" if computed is not None
+                       and computed < total else "")
+            lines.append(f"- wall time of the last command: {wall_s:.0f} s "
+                         f"({wall_s / 60:.1f} min){rate}{resumed}")
         if any_spec:
             lines.append(f"- simulated time per run: {any_spec.duration:g} s")
         lines.append(f"- store: `{Path(st.path).name}` (SQLite; `centipede export --store "
@@ -626,7 +646,7 @@ def write(store, out: str | Path, *, command: str | None = None,
         if n_not:
             lines += ["Findings that do **not** hold with this physics and grid: "
                       + ", ".join(f.id for f in findings if f.holds is False) + ".", ""]
-        lines += ["| # | finding (SPEC §8) | criterion | verdict | numbers |",
+        lines += ["| # | finding (the paper) | criterion | verdict | numbers |",
                   "|---|---|---|---|---|"]
         for f in findings:
             verdict = {True: "✅ holds", False: "❌ **does not hold**", None: "– n/a"}[f.holds]
@@ -651,13 +671,13 @@ def write(store, out: str | Path, *, command: str | None = None,
                       f"failed, {cnt['pending']} pending",
                       f"- sweeps: {_sessions_text(st, name)}"]
             if name == "mass":
-                lines += ["- SPEC §8 lists no finding for this experiment; what the data "
+                lines += ["- the paper states no finding for this experiment; what the data "
                           "shows:"] + ["  " + x for x in _exp2_text(d)]
             elif name == "mixed":
                 table = _exp4_text(d)
-                lines += (["- SPEC §8 lists no finding for this experiment; each half's "
+                lines += (["- the paper states no finding for this experiment; each half's "
                            "200-step measures:", ""] + table if len(table) > 2 else
-                          ["- SPEC §8 lists no finding for this experiment; no run ended ok"])
+                          ["- the paper states no finding for this experiment; no run ended ok"])
             else:
                 mine = [f for f in findings if f.experiment == name]
                 lines.append("- findings: " + ", ".join(f"{f.id} {f.verdict}" for f in mine))
