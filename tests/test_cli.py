@@ -312,3 +312,17 @@ def test_sweep_commands_without_the_extra_say_what_to_install(args, tmp_path):
     assert line.startswith(f"centipede {args[0]}: error: needs the sweep extra")
     assert "pip install 'centipede[sweep]'" in line
     assert {f.name for f in tmp_path.iterdir()} == {"s.db"}
+
+
+@pytest.mark.parametrize("args,flag", [
+    (("bench", "--scaling", "--repeat", "2"), "--repeat"),
+    (("sweep", "mass", "--dask", "tcp://127.0.0.1:1", "--workers", "2", "--store", "s.db"),
+     "--workers"),
+    (("reproduce", "--dask", "tcp://127.0.0.1:1", "--workers", "2"), "--workers"),
+])
+def test_flags_without_meaning_for_the_mode_are_errors(args, flag, tmp_path):
+    p = cli(*args, cwd=tmp_path)
+    assert p.returncode == 2 and p.stdout == ""
+    line, = p.stderr.strip().splitlines()
+    assert f"{flag}: has no meaning with" in line
+    assert list(tmp_path.iterdir()) == []

@@ -218,12 +218,18 @@ def cmd_export_mjcf(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    _mujoco()
-    from . import bench
+    if args.scaling and args.repeat is not None:
+        raise UsageError("--repeat: has no meaning with --scaling (each body is timed "
+                         "once); leave it out")
+    args.repeat = 3 if args.repeat is None else args.repeat
     if args.repeat < 1:
         raise ConfigError("--repeat", f"must be an integer >= 1, got {args.repeat}")
+    if args.duration is not None and not (0.2 <= args.duration <= 10000):
+        raise ConfigError("--duration", f"must be a number in [0.2, 10000], got {args.duration}")
+    _mujoco()
+    from . import bench
     if args.scaling:
-        rows = bench.scaling()
+        rows = bench.scaling(**({} if args.duration is None else {"duration": args.duration}))
         if args.json:
             print(json.dumps(rows))
         else:
@@ -231,9 +237,8 @@ def cmd_bench(args) -> int:
                 print(f"segments {r['segments']:3d}  leg {r['leg_length']:5.2f}  nv {r['nv']:4d}  "
                       f"{r['us_per_control_step']:7.1f} us/step  {r['realtime_factor']:7.1f}x")
         return 0
-    if not (0.2 <= args.duration <= 10000):
-        raise ConfigError("--duration", f"must be a number in [0.2, 10000], got {args.duration}")
-    result = bench.bench(repeat=args.repeat, duration=args.duration)
+    result = bench.bench(repeat=args.repeat,
+                         duration=100.0 if args.duration is None else args.duration)
     print(json.dumps(result, indent=None if args.json else 2) if args.json
           else bench.format_table(result))
     return 0
@@ -265,6 +270,7 @@ def _video_size(args, out):
 
 def cmd_view(args) -> int:
     cfg = config_from_args(args)
+    _mujoco()
     t = _video("view", cfg)
     print(f"viewer closed after {t:.2f} simulated s")
     return 0
@@ -346,10 +352,12 @@ def build_parser() -> argparse.ArgumentParser:
                        "mj_step loop replaying its controls on the same model, for the "
                        "default walker and climber; batch throughput with 1 and 2 workers.")
     b.add_argument("--json", action="store_true", help="print the figures as one JSON object")
-    b.add_argument("--repeat", type=int, default=3,
-                   help="timed repetitions, the median is reported (default 3)")
-    b.add_argument("--duration", type=float, default=100.0,
-                   help="simulated seconds per evaluation (default 100, the paper's)")
+    b.add_argument("--repeat", type=int, default=None,
+                   help="timed repetitions, the median is reported (default 3; not with "
+                        "--scaling)")
+    b.add_argument("--duration", type=float, default=None,
+                   help="simulated seconds per evaluation (default 100, the paper's; "
+                        "with --scaling 20)")
     b.add_argument("--scaling", action="store_true",
                    help="instead: real-time factor against segments (6-48) and leg length")
     b.set_defaults(func=cmd_bench)

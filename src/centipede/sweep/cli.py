@@ -105,11 +105,18 @@ def _run_flags(p: argparse.ArgumentParser, *, variants: bool = True) -> None:
     g.add_argument("--duration", type=_duration, metavar="S",
                    help="simulated seconds per run, 0.02-10000 (default 100, the paper's)")
     g.add_argument("--workers", type=_int(1, 4096), metavar="N",
-                   help="local worker processes (default: all cores); ignored with --dask")
+                   help="local worker processes (default: all cores); not with --dask "
+                        "(the cluster's workers run the chunks)")
     g.add_argument("--dask", metavar="ADDRESS",
                    help="run on a dask.distributed cluster: scheduler address "
                         "(tcp://host:8786) or scheduler file (*.json); see docs/sweeps.md for SLURM")
     g.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+
+
+def _check_backend(args) -> None:
+    if args.dask and args.workers is not None:
+        raise _usage("--workers: has no meaning with --dask (the cluster's workers run the "
+                     "chunks); leave one of them out")
 
 
 def _stop_on_sigterm() -> None:
@@ -123,6 +130,7 @@ def _stop_on_sigterm() -> None:
 
 
 def cmd_sweep(args) -> int:
+    _check_backend(args)
     _need("tqdm", *(("distributed",) if args.dask else ()))
     from . import engine
     _stop_on_sigterm()
@@ -227,6 +235,7 @@ def cmd_figure(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
+    _check_backend(args)
     _need("tqdm", "pandas", "xarray", *(("distributed",) if args.dask else ()))
     from . import report
     _stop_on_sigterm()
