@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from centipede import classify
-from centipede.sweep import EXPERIMENTS, data, engine, report
+from centipede.sweep import EXPERIMENTS, data, engine, figures, report
 from centipede.sweep.experiments import BETAS
 from centipede.sweep.store import Store, pack_arrays, unpack_arrays
 

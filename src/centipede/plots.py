@@ -26,7 +26,7 @@ def save_figure(fig, path: str | Path, *, dpi: int = 110) -> Path:
 
 
 def stance(phase: np.ndarray) -> np.ndarray:
-    """SPEC §4: a leg is in stance while its phase is in (pi, 2pi)."""
+    """The controller's stance: a leg is in stance while its phase is in (pi, 2pi)."""
     return phase > math.pi
 
 
