@@ -9,10 +9,8 @@ range, so that the CLI can print one line and exit 2.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
-import tomllib
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, Mapping
@@ -394,6 +392,7 @@ class RunConfig:
                 if d[sec][name] == getattr(defaults, name):
                     del d[sec][name]
         blob = json.dumps(d, sort_keys=True, separators=(",", ":"))
+        import hashlib                       # here: `centipede --help` never hashes
         return hashlib.sha256(blob.encode()).hexdigest()[:32]
 
     def replace(self, **sections: Mapping[str, Any]) -> "RunConfig":
@@ -447,6 +446,7 @@ def from_dict(data: Mapping) -> RunConfig:
 
 def load_toml(path: str | Path) -> dict:
     """Read a TOML config file into nested dicts; errors name the file."""
+    import tomllib                           # here: `centipede --help` never reads TOML
     p = Path(path)
     try:
         with p.open("rb") as fh:
