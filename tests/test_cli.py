@@ -297,6 +297,15 @@ def test_core_commands_work_without_the_sweep_extra(tmp_path):
     assert blocked("export-mjcf", "m.xml", cwd=tmp_path).returncode == 0
 
 
+def test_sweep_status_reads_a_store_without_the_extra(tmp_path):
+    p = cli("sweep", "mass", "--grid", "quick", "--variants", "A", "--duration", "0.2",
+            "--workers", "1", "--quiet", "--store", "s.db", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    s = blocked("sweep-status", "--store", "s.db", "--json", cwd=tmp_path)
+    assert s.returncode == 0, s.stderr
+    assert json.loads(s.stdout) == {"total": 16, "done": 16, "failed": 0, "unstable": 0}
+
+
 @pytest.mark.parametrize("args", [
     ("sweep", "leg-length", "--store", "s.db"),
     ("sweep", "mass", "--quiet", "--store", "s.db"),
