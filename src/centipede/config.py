@@ -9,10 +9,8 @@ range, so that the CLI can print one line and exit 2.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
-import tomllib
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, Mapping
@@ -73,7 +71,7 @@ class Connection:
 
     linear_k: force per unit length; linear_d: force per unit speed;
     rot_k: torque per radian; rot_d: torque per rad/s. How each category maps onto MJCF
-    elements is documented in ``model.py`` and the README's design notes.
+    elements is documented in ``model.py`` and docs/design.md.
     """
 
     linear_k: float
@@ -254,7 +252,7 @@ class Sim:
 
 @dataclass(frozen=True, kw_only=True)
 class Physics:
-    """MuJoCo settings and the calibration of SPEC §2's gains onto MJCF (see README).
+    """MuJoCo settings and the calibration of SPEC §2's gains onto MJCF (docs/calibration.md).
 
     timestep: physics step (s); must divide sim.control_dt. gravity: downward acceleration.
     integrator, solver, iterations, ls_iterations, tolerance, cone, impratio,
@@ -394,6 +392,7 @@ class RunConfig:
                 if d[sec][name] == getattr(defaults, name):
                     del d[sec][name]
         blob = json.dumps(d, sort_keys=True, separators=(",", ":"))
+        import hashlib                       # here: `centipede --help` never hashes
         return hashlib.sha256(blob.encode()).hexdigest()[:32]
 
     def replace(self, **sections: Mapping[str, Any]) -> "RunConfig":
@@ -447,6 +446,7 @@ def from_dict(data: Mapping) -> RunConfig:
 
 def load_toml(path: str | Path) -> dict:
     """Read a TOML config file into nested dicts; errors name the file."""
+    import tomllib                           # here: `centipede --help` never reads TOML
     p = Path(path)
     try:
         with p.open("rb") as fh:
@@ -479,9 +479,15 @@ FLAT = {
 }
 
 
+# flat names that mean something only in some scenarios (given for another: an error)
+ONLY_FOR = {"incline": ("climb",), "fold": ("climb",)}
+
+
 def resolve(base: Mapping | None = None, **flat: Any) -> RunConfig:
     """A validated RunConfig from nested ``base`` (e.g. a TOML file's tables) overridden
-    by flat keywords (``beta=3, leg_length=[...]``); None values are ignored."""
+    by flat keywords (``beta=3, leg_length=[...]``); None values are ignored. A flat
+    keyword that has no meaning in the resolved scenario (``incline`` or ``fold`` when
+    walking) is a ConfigError, not silently ignored."""
     over: dict = {}
     for key, value in flat.items():
         if value is None:
@@ -490,4 +496,11 @@ def resolve(base: Mapping | None = None, **flat: Any) -> RunConfig:
             raise ConfigError(key, f"unknown parameter; allowed: {', '.join(FLAT)}")
         sec, name = FLAT[key]
         over.setdefault(sec, {})[name] = list(value) if isinstance(value, tuple) else value
-    return from_dict(_merge(dict(base or {}), over))
+    cfg = from_dict(_merge(dict(base or {}), over))
+    for key, scenarios in ONLY_FOR.items():
+        if flat.get(key) is not None and cfg.scenario.name not in scenarios:
+            sec, name = FLAT[key]
+            raise ConfigError(f"{sec}.{name}", f"has no meaning for scenario "
+                              f"{cfg.scenario.name} (only for {' or '.join(scenarios)}); "
+                              f"give scenario {scenarios[0]} or leave it out")
+    return cfg

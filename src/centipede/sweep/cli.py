@@ -25,6 +25,18 @@ def _usage(message: str) -> Exception:
     return UsageError(message)
 
 
+def _need(*modules: str) -> None:
+    """Import the sweep extra's packages a command uses; one line saying what to install
+    when one is missing (the core install has none of them)."""
+    import importlib
+    for name in modules:
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            raise _usage(f"needs the sweep extra (no module {name!r}): pip install "
+                         "'centipede[sweep]'") from None
+
+
 def _variants(text: str) -> tuple[str, ...]:
     parts = tuple(p.strip() for p in text.split(",") if p.strip())
     if not parts or any(p not in VARIANTS for p in parts) or len(set(parts)) != len(parts):
@@ -93,11 +105,18 @@ def _run_flags(p: argparse.ArgumentParser, *, variants: bool = True) -> None:
     g.add_argument("--duration", type=_duration, metavar="S",
                    help="simulated seconds per run, 0.02-10000 (default 100, the paper's)")
     g.add_argument("--workers", type=_int(1, 4096), metavar="N",
-                   help="local worker processes (default: all cores); ignored with --dask")
+                   help="local worker processes (default: all cores); not with --dask "
+                        "(the cluster's workers run the chunks)")
     g.add_argument("--dask", metavar="ADDRESS",
                    help="run on a dask.distributed cluster: scheduler address "
-                        "(tcp://host:8786) or scheduler file (*.json); see README for SLURM")
+                        "(tcp://host:8786) or scheduler file (*.json); see docs/sweeps.md for SLURM")
     g.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+
+
+def _check_backend(args) -> None:
+    if args.dask and args.workers is not None:
+        raise _usage("--workers: has no meaning with --dask (the cluster's workers run the "
+                     "chunks); leave one of them out")
 
 
 def _stop_on_sigterm() -> None:
@@ -111,6 +130,8 @@ def _stop_on_sigterm() -> None:
 
 
 def cmd_sweep(args) -> int:
+    _check_backend(args)
+    _need("tqdm", *(("distributed",) if args.dask else ()))
     from . import engine
     _stop_on_sigterm()
     base = _base(args)
@@ -161,6 +182,8 @@ def cmd_status(args) -> int:
 
 
 def cmd_export(args) -> int:
+    _need("pandas", "xarray", *{"parquet": ("pyarrow",), "netcdf": ("netCDF4",)}.get(
+        args.format, ()))
     from . import data
     from .store import Store, StoreError
     src = _store_path(args.store, must_exist=True)
@@ -196,6 +219,7 @@ def cmd_export(args) -> int:
 
 
 def cmd_figure(args) -> int:
+    _need("pandas", "xarray")
     from . import figures
     from .store import StoreError
     src = _store_path(args.store, must_exist=True)
@@ -211,6 +235,8 @@ def cmd_figure(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
+    _check_backend(args)
+    _need("tqdm", "pandas", "xarray", *(("distributed",) if args.dask else ()))
     from . import report
     _stop_on_sigterm()
     t0 = time.perf_counter()
@@ -237,7 +263,7 @@ def register(sub) -> None:
                                            for e in EXPERIMENTS.values()))
 
     s = sub.add_parser("sweep", help="run (or resume) one of the paper's experiments",
-                       description="Run the grid of one of SPEC §7's experiments into a "
+                       description="Run the grid of one of the paper's four experiments into a "
                        "SQLite store, resuming whatever is already there: finished runs are "
                        "never recomputed; a run whose worker dies is recorded failed and "
                        "retried once. Exit status 1 if runs are left pending.")
@@ -291,7 +317,7 @@ def register(sub) -> None:
 
     r = sub.add_parser("reproduce", help="run all four experiments and write REPORT.md",
                        description="Run Exp. 1-4 into one store (resuming), draw their "
-                       "figures and write REPORT.md with SPEC §8's findings evaluated from "
+                       "figures and write REPORT.md with the paper's findings evaluated from "
                        "the results.")
     _run_flags(r, variants=False)
     r.add_argument("--out", default="reproduction", metavar="DIR",
