@@ -41,10 +41,18 @@ def reading(store):
 
 def load_dataset(store, experiment: str):
     """The experiment's current grid in ``store`` (a path or an open Store)."""
-    import xarray as xr
     with reading(store) as st:
         spec = st.spec(experiment)
         rows = st.rows(experiment)
+        path = str(Path(st.path))
+    return dataset(spec, rows, store=path)
+
+
+def dataset(spec, rows, *, store: str = ""):
+    """The grid ``spec`` as an ``xarray.Dataset`` from its runs' rows (dicts with variant,
+    beta, value, trial, key, status, attempts and summary, as ``Store.rows`` gives)."""
+    import xarray as xr
+    experiment = spec.experiment
     exp = EXPERIMENTS[experiment]
     shape = spec.shape
     index = [{v: i for i, v in enumerate(spec.variants)}, {b: i for i, b in enumerate(spec.betas)},
@@ -86,7 +94,7 @@ def load_dataset(store, experiment: str):
     attrs = {"experiment": experiment, "number": exp.number, "title": exp.title,
              "grid": spec.grid, "duration": spec.duration, "axis": exp.axis,
              "axis_label": exp.axis_label, "scenario": exp.fixed.get("scenario", "walk"),
-             "store": str(Path(st.path))}
+             "store": store}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 

@@ -474,72 +474,104 @@ def run(experiment: str, *, store: str | Path, grid: str = "quick",
     with Store(store) as st:
         st.register(spec, runs)
         todo = st.todo(exp.name, retry_failed=retry_failed)
-        by_key = {r.key: r for r in runs}
-        left = {k: (MAX_ATTEMPTS - a if a < MAX_ATTEMPTS else 1) for k, a in todo}
         counts = st.counts(exp.name)
         before = counts["done"] + counts["failed"] - sum(1 for _, a in todo if a)
         if not todo:
             return SweepResult(exp.name, grid, Path(store), spec.size, before, 0, 0,
                                time.perf_counter() - t0, "none", 0)
-
-        def task(key):
-            r = by_key[key]
-            return {"key": key, "config": r.config.to_dict(), "record": r.record,
-                    "halves": r.halves}
-
-        fresh = [task(k) for k, a in todo if a == 0]
-        again = [[task(k)] for k, a in todo if a > 0]      # failed before: alone
-        own = pool is None
-        if isinstance(pool, SharedPool):
-            pool = pool.get()
-        elif own and dask is not None:
-            pool = DaskPool(dask)
-        want = pool.workers if pool is not None else (workers or default_workers())
-        size = chunk or max(1, min(MAX_CHUNK, math.ceil(len(fresh) / (4 * want))))
-        queue = deque(again + _chunks(fresh, size))
-        if pool is None:
-            pool = LocalPool(min(want, len(queue)))
-        session = st.open_session(spec, backend=pool.name, workers=pool.workers,
-                                  command=command)
-        bar = _bar(spec, before, progress)
-        inflight: dict[int, list[dict]] = {}
-        computed = failed = 0
-        cid = 0
-        try:
-            while queue or inflight:
-                while queue and len(inflight) < pool.capacity():
-                    cid += 1
-                    inflight[cid] = queue.popleft()
-                    pool.submit(cid, inflight[cid])
-                for got, outcome in pool.wait(1.0):
-                    chunk_tasks = inflight.pop(got)
-                    keys = [t["key"] for t in chunk_tasks]
-                    if outcome.ok:
-                        st.finish(outcome.results, session=session)
-                        computed += len(keys)
-                        bar.update(len(keys))
-                        continue
-                    st.fail(keys, outcome.error, session=session)
-                    for t in chunk_tasks:
-                        left[t["key"]] -= 1
-                        if left[t["key"]] > 0:
-                            queue.appendleft([t])
-                        else:
-                            failed += 1
-                            bar.update(1)
-                    bar.set_postfix(failed=failed, refresh=False)
-        finally:
-            bar.close()
-            workers_used = pool.workers
-            if own:
-                pool.close()
-            st.close_session(session, computed=computed, failed=failed)
+        by_key = {r.key: r for r in runs}
+        tasks = {k: {"key": k, "config": by_key[k].config.to_dict(),
+                     "record": by_key[k].record, "halves": by_key[k].halves}
+                 for k, _ in todo}
+        bar = _bar(spec.size, before, f"{spec.experiment} ({spec.grid})", progress)
+        computed, failed, backend, used = _compute(
+            st, todo, tasks, experiment=spec.experiment, grid=spec.grid, pool=pool,
+            workers=workers, dask=dask, chunk=chunk, bar=bar, command=command)
         return SweepResult(exp.name, grid, Path(store), spec.size, before, computed, failed,
-                           time.perf_counter() - t0, pool.name, workers_used)
+                           time.perf_counter() - t0, backend, used)
 
 
-def _bar(spec, initial: int, progress: bool):
+def run_configs(cfgs: Sequence, *, store: str | Path, workers: int | None = None,
+                dask: Any = None, chunk: int | None = None, pool=None,
+                progress: bool = False, desc: str = "runs", label: str = "configs",
+                command: str | None = None, bar_position: int | None = None
+                ) -> dict[str, dict | None]:
+    """Compute the RunConfigs ``cfgs`` that ``store`` lacks, like a sweep (same workers,
+    chunks, retries, store), and return {key: summary} for every one of them (None for a
+    run that failed for good). The store doubles as a cache: a run stored by any sweep or
+    earlier call is not recomputed. label names the session (the sessions table's
+    experiment column)."""
+    items = {c.key(): c for c in cfgs}
+    with Store(store) as st:
+        st.add_runs((k, c.to_dict()) for k, c in items.items())
+        todo = st.todo_keys(list(items))
+        if todo:
+            tasks = {k: {"key": k, "config": items[k].to_dict(), "record": "tail",
+                         "halves": None} for k, _ in todo}
+            bar = _bar(len(items), len(items) - len(todo), desc, progress,
+                       position=bar_position, leave=bar_position is None)
+            _compute(st, todo, tasks, experiment=label, grid="-", pool=pool,
+                     workers=workers, dask=dask, chunk=chunk, bar=bar, command=command)
+        return st.summaries(list(items))
+
+
+def _compute(st: Store, todo: list[tuple[str, int]], tasks: Mapping[str, dict], *,
+             experiment: str, grid: str, pool, workers, dask, chunk, bar, command):
+    """Run the tasks of ``todo`` ((key, attempts so far)) on a pool, committing each
+    finished chunk to ``st``; a failed chunk records a failed attempt of each of its runs
+    and retries each alone while it has attempts left. Returns (computed, failed for
+    good, backend name, workers)."""
+    left = {k: (MAX_ATTEMPTS - a if a < MAX_ATTEMPTS else 1) for k, a in todo}
+    fresh = [tasks[k] for k, a in todo if a == 0]
+    again = [[tasks[k]] for k, a in todo if a > 0]      # failed before: alone
+    own = pool is None
+    if isinstance(pool, SharedPool):
+        pool = pool.get()
+    elif own and dask is not None:
+        pool = DaskPool(dask)
+    want = pool.workers if pool is not None else (workers or default_workers())
+    size = chunk or max(1, min(MAX_CHUNK, math.ceil(len(fresh) / (4 * want))))
+    queue = deque(again + _chunks(fresh, size))
+    if pool is None:
+        pool = LocalPool(min(want, len(queue)))
+    session = st.open_session(experiment, grid, backend=pool.name, workers=pool.workers,
+                              command=command)
+    inflight: dict[int, list[dict]] = {}
+    computed = failed = 0
+    cid = 0
+    try:
+        while queue or inflight:
+            while queue and len(inflight) < pool.capacity():
+                cid += 1
+                inflight[cid] = queue.popleft()
+                pool.submit(cid, inflight[cid])
+            for got, outcome in pool.wait(1.0):
+                chunk_tasks = inflight.pop(got)
+                keys = [t["key"] for t in chunk_tasks]
+                if outcome.ok:
+                    st.finish(outcome.results, session=session)
+                    computed += len(keys)
+                    bar.update(len(keys))
+                    continue
+                st.fail(keys, outcome.error, session=session)
+                for t in chunk_tasks:
+                    left[t["key"]] -= 1
+                    if left[t["key"]] > 0:
+                        queue.appendleft([t])
+                    else:
+                        failed += 1
+                        bar.update(1)
+                bar.set_postfix(failed=failed, refresh=False)
+    finally:
+        bar.close()
+        workers_used = pool.workers
+        if own:
+            pool.close()
+        st.close_session(session, computed=computed, failed=failed)
+    return computed, failed, pool.name, workers_used
+
+
+def _bar(total: int, initial: int, desc: str, progress: bool, **kw):
     from tqdm import tqdm
-    return tqdm(total=spec.size, initial=initial, unit="run", file=sys.stderr,
-                desc=f"{spec.experiment} ({spec.grid})", disable=not progress,
-                dynamic_ncols=True, smoothing=0.05)
+    return tqdm(total=total, initial=initial, unit="run", file=sys.stderr, desc=desc,
+                disable=not progress, dynamic_ncols=True, smoothing=0.05, **kw)

@@ -146,6 +146,48 @@ class Store:
             db.execute("INSERT OR REPLACE INTO sweeps VALUES (?, ?, ?, ?)",
                        (spec.experiment, spec.grid, json.dumps(spec.to_dict()), now))
 
+    def add_runs(self, items: Iterable[tuple[str, Mapping]]) -> None:
+        """Add runs ((key, config dict)) that belong to no grid, pending unless stored."""
+        now = time.time()
+        with self._tx() as db:
+            db.executemany(
+                "INSERT OR IGNORE INTO runs (key, config, created) VALUES (?, ?, ?)",
+                ((k, json.dumps(c), now) for k, c in items))
+
+    def todo_keys(self, keys: Sequence[str], *, retry_failed: bool = False
+                  ) -> list[tuple[str, int]]:
+        """(key, attempts) of those runs still to compute (as ``todo``, for any keys)."""
+        out = []
+        states = self._states(keys)
+        for k in dict.fromkeys(keys):
+            if k not in states:
+                continue
+            status, attempts = states[k]
+            if status == "pending" or (status == "failed" and
+                                       (attempts < MAX_ATTEMPTS or retry_failed)):
+                out.append((k, attempts))
+        return out
+
+    def summaries(self, keys: Sequence[str]) -> dict[str, dict | None]:
+        """key -> the run's summary (status included) if finished, else None."""
+        out: dict[str, dict | None] = {k: None for k in keys}
+        for part in _parts(list(keys)):
+            q = ",".join("?" * len(part))
+            for k, status, summary in self.db.execute(
+                    f"SELECT key, status, summary FROM runs WHERE key IN ({q})", part):
+                if status in FINISHED and summary:
+                    out[k] = json.loads(summary)
+        return out
+
+    def _states(self, keys: Sequence[str]) -> dict[str, tuple[str, int]]:
+        out = {}
+        for part in _parts(list(keys)):
+            q = ",".join("?" * len(part))
+            for k, status, attempts in self.db.execute(
+                    f"SELECT key, status, attempts FROM runs WHERE key IN ({q})", part):
+                out[k] = (status, attempts)
+        return out
+
     def experiments(self) -> list[str]:
         return [r[0] for r in self.db.execute("SELECT experiment FROM sweeps ORDER BY rowid")]
 
@@ -256,13 +298,13 @@ class Store:
 
     # --- sessions -----------------------------------------------------------------------
 
-    def open_session(self, spec: Spec, *, backend: str, workers: int | None,
-                     command: str | None) -> int:
+    def open_session(self, experiment: str, grid: str, *, backend: str,
+                     workers: int | None, command: str | None) -> int:
         with self._tx() as db:
             cur = db.execute(
                 "INSERT INTO sessions (experiment, grid, backend, workers, command, started) "
                 "VALUES (?, ?, ?, ?, ?, ?)",
-                (spec.experiment, spec.grid, backend, workers, command, time.time()))
+                (experiment, grid, backend, workers, command, time.time()))
             return int(cur.lastrowid)
 
     def close_session(self, session: int, *, computed: int, failed: int) -> None:
@@ -275,6 +317,10 @@ class Store:
         cur = self.db.execute(f"SELECT * FROM sessions {where} ORDER BY id", args)
         names = [d[0] for d in cur.description]
         return [dict(zip(names, r)) for r in cur]
+
+
+def _parts(keys: list, size: int = 500):
+    return (keys[i:i + size] for i in range(0, len(keys), size))
 
 
 class _Tx:
