@@ -311,6 +311,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .sweep.cli import register as register_sweeps   # sweep, sweep-status, export, ...
     register_sweeps(sub)
+    from .calibrate.cli import register as register_calibrate
+    register_calibrate(sub)
     return p
 
 

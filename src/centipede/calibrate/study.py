@@ -1,0 +1,325 @@
+"""The calibration study: an Optuna study in an SQLite file, resumable after any kill.
+
+One file holds both the Optuna study (its RDB tables) and the runs it computed (the sweep
+store's ``runs`` table, keyed by ``RunConfig.key()``), so a resumed study, or a trial
+that repeats a setting, reads finished runs instead of computing them again.
+
+Resuming: one driver at a time holds ``FILE.lock`` (an OS lock, released when the
+process dies, ``kill -9`` included). On start the driver fails every trial left RUNNING
+(its driver is gone) and puts every failed trial back in the queue with its parameters
+(Optuna's ``RetryHeartbeatStaleTrialCallback``, at most ``MAX_RETRY`` times); the
+heartbeat (``HEARTBEAT_S``) covers a driver that hangs rather than dies. ``trials`` is
+the study's total: only the missing COMPLETE trials are run.
+
+Reproducibility: trial k (the k-th to complete) draws from a sampler seeded with
+``seed + k`` over the completed history, so an interrupted and resumed study proposes the
+same settings as an uninterrupted one; runs are bit-identical for a seed, so it scores
+them the same.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import json
+import os
+import sys
+import time
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..config import ConfigError
+from .objective import Evaluation, conflicts, evaluate
+from .space import Space
+from .targets import Targets
+
+STUDY_NAME = "centipede-calibrate"
+SAMPLERS = ("tpe", "cmaes", "random")
+HEARTBEAT_S = 10
+GRACE_S = 60
+MAX_RETRY = 3
+
+
+class StudyError(Exception):
+    """The study file cannot be used as asked (one line for the CLI)."""
+
+
+@dataclass
+class Result:
+    """What a ``calibrate`` call did and where the best setting is."""
+
+    study: Path
+    out: Path | None
+    complete: int
+    computed: int
+    wall_s: float
+    best_number: int | None
+    best_score: float | None
+    best_params: dict
+
+
+def make_sampler(kind: str, seed: int):
+    import optuna
+    if kind == "tpe":
+        return optuna.samplers.TPESampler(seed=seed)
+    if kind == "cmaes":
+        return optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)
+    if kind == "random":
+        return optuna.samplers.RandomSampler(seed=seed)
+    raise ConfigError("--sampler", f"must be one of {', '.join(SAMPLERS)}; got {kind!r}")
+
+
+@contextlib.contextmanager
+def _locked(path: Path):
+    lock = path.with_name(path.name + ".lock")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fh = open(lock, "a+")
+    except OSError as exc:
+        raise StudyError(f"--study: cannot write next to {path}: "
+                         f"{exc.strerror or exc}") from None
+    try:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            fh.seek(0)
+            who = fh.read().strip() or "another process"
+            raise StudyError(f"--study: {path} is in use by a running centipede calibrate "
+                             f"({who})") from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"pid {os.getpid()}")
+        fh.flush()
+        yield
+    finally:
+        fh.close()
+        with contextlib.suppress(OSError):
+            lock.unlink()
+
+
+@contextlib.contextmanager
+def _quiet_optuna():
+    import optuna
+    level = optuna.logging.get_verbosity()
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        warnings.filterwarnings("ignore", category=FutureWarning, module="optuna")
+        try:
+            yield
+        finally:
+            optuna.logging.set_verbosity(level)
+
+
+def storage(path: Path):
+    """The study file's Optuna RDB storage (SQLite), with heartbeat and retries."""
+    import optuna
+    from optuna.storages import RDBStorage, RetryHeartbeatStaleTrialCallback
+    return RDBStorage(f"sqlite:///{path.resolve()}",
+                      engine_kwargs={"connect_args": {"timeout": 60}},
+                      heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
+                      heartbeat_stale_trial_callback=RetryHeartbeatStaleTrialCallback(
+                          max_retry=MAX_RETRY))
+
+
+def _recover(study) -> int:
+    """Fail trials left RUNNING by a dead driver (we hold the lock, so no driver is
+    alive) and requeue failed trials not yet retried. Returns how many were requeued."""
+    import optuna
+    from optuna.storages import RetryHeartbeatStaleTrialCallback
+    from optuna.trial import TrialState
+    st = study._storage
+    for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+        with contextlib.suppress(optuna.exceptions.UpdateFinishedTrialError):
+            st.set_trial_state_values(t._trial_id, state=TrialState.FAIL)
+    trials = study.get_trials(deepcopy=True)
+    retried = {n for t in trials for n in t.system_attrs.get("retry_history", [])}
+    retry = RetryHeartbeatStaleTrialCallback(max_retry=MAX_RETRY)
+    queued = 0
+    for t in trials:
+        if t.state == TrialState.FAIL and t.number not in retried:
+            before = len(study.get_trials(deepcopy=False))
+            retry(study, t)
+            queued += len(study.get_trials(deepcopy=False)) - before
+    return queued
+
+
+def _complete(study) -> list:
+    from optuna.trial import TrialState
+    return study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+
+
+def _open_study(path: Path, space: Space, targets: Targets, sampler: str, seed: int):
+    import optuna
+    from ..sweep.store import Store, StoreError
+    path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        Store(path).close()                 # the run cache's tables, WAL mode, first
+    except StoreError as exc:
+        raise StudyError(f"--study: {exc}") from None
+    stor = storage(path)
+    ident = {"space": space.fingerprint(), "targets": targets.fingerprint(),
+             "sampler": sampler, "seed": seed}
+    if STUDY_NAME in optuna.get_all_study_names(stor):
+        study = optuna.load_study(study_name=STUDY_NAME, storage=stor)
+        have = study.user_attrs.get("identity")
+        if have is None:
+            raise StudyError(f"--study: {path} holds a study not made by centipede "
+                             f"calibrate")
+        for what in ("space", "targets", "sampler", "seed"):
+            if have.get(what) != ident[what]:
+                was = have.get(what) if what in ("sampler", "seed") else "another one"
+                raise StudyError(f"--{what}: {path} was created with {what} {was}; resume "
+                                 f"it with the same {what}, or use a new --study")
+        return study, stor
+    study = optuna.create_study(study_name=STUDY_NAME, storage=stor, direction="maximize",
+                                sampler=make_sampler(sampler, seed))
+    study.set_user_attr("identity", ident)
+    study.set_user_attr("space", space.to_dict())
+    study.set_user_attr("targets", targets.to_dict())
+    study.set_user_attr("space_path", space.path)
+    study.set_user_attr("targets_path", targets.path)
+    study.set_user_attr("sessions", [])
+    for values in space.enqueue:
+        study.enqueue_trial(dict(values))
+    return study, stor
+
+
+def _suggest(trial, space: Space) -> dict[str, Any]:
+    out = {}
+    for p in space.params:
+        if p.choices is not None:
+            out[p.name] = trial.suggest_categorical(p.name, list(p.choices))
+        elif p.integer:
+            out[p.name] = trial.suggest_int(p.name, int(p.low), int(p.high), log=p.log)
+        else:
+            out[p.name] = trial.suggest_float(p.name, p.low, p.high, log=p.log)
+    return out
+
+
+def _bar(total: int, initial: int, progress: bool):
+    from tqdm import tqdm
+    return tqdm(total=total, initial=initial, unit="trial", file=sys.stderr,
+                desc="calibrate", disable=not progress, dynamic_ncols=True, position=0,
+                smoothing=0.3)
+
+
+def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
+              out: str | Path | None = None, workers: int | None = None, dask: Any = None,
+              sampler: str = "tpe", seed: int = 0, chunk: int | None = None,
+              progress: bool = True, command: str | None = None) -> Result:
+    """Run (or resume) a calibration study until it has ``trials`` finished trials, then
+    write the outputs into ``out`` (if given). See the module docstring and
+    docs/calibration-tool.md."""
+    import optuna
+    from ..sweep import engine
+    from . import outputs
+
+    clash = conflicts(space, targets)
+    if clash:
+        k, who = clash[0]
+        raise ConfigError(f"{space.path or 'space'}: {k}", f"is set by target {who}; a "
+                          f"target's own parameters cannot be searched or fixed")
+    make_sampler(sampler, seed)
+    path = Path(study)
+    t0 = time.time()
+    computed = 0
+    with _locked(path), _quiet_optuna():
+        study_obj, stor = _open_study(path, space, targets, sampler, seed)
+        _recover(study_obj)
+        sessions = list(study_obj.user_attrs.get("sessions", []))
+        me = len(sessions)
+        done = len(_complete(study_obj))
+        bar = _bar(trials, min(done, trials), progress)
+        best = _best(study_obj)
+        if best is not None:
+            bar.set_postfix(best=f"{best:.3f}", refresh=False)
+
+        def note(trials_run: int) -> None:
+            info = {"command": command, "started": t0, "wall_s": time.time() - t0,
+                    "trials": trials_run, "sampler": sampler, "seed": seed,
+                    "workers": workers, "dask": bool(dask)}
+            all_s = sessions[:me] + [info]
+            study_obj.set_user_attr("sessions", all_s)
+
+        run_here = 0
+        with engine.SharedPool(workers=workers, dask=dask) as pool:
+            def objective(trial) -> float:
+                values = _suggest(trial, space)
+                ev: Evaluation = evaluate(space, targets, values, store=path, pool=pool,
+                                          chunk=chunk, progress=progress, command=command)
+                trial.set_user_attr("result", ev.to_dict())
+                return ev.score
+
+            try:
+                while done < trials:
+                    s = optuna.load_study(study_name=STUDY_NAME, storage=stor,
+                                          sampler=make_sampler(sampler, seed + done))
+                    s.optimize(objective, n_trials=1, gc_after_trial=False)
+                    run_here += 1
+                    now = len(_complete(study_obj))
+                    bar.update(max(0, min(now, trials) - min(done, trials)))
+                    done = now
+                    best = _best(study_obj)
+                    if best is not None:
+                        bar.set_postfix(best=f"{best:.3f}", refresh=True)
+                    note(run_here)
+            finally:
+                bar.close()
+                if run_here == 0:
+                    note(0)
+        with contextlib.suppress(Exception):
+            computed = _runs_computed(path, t0)
+        res_out = None
+        if out is not None:
+            res_out = Path(out)
+            outputs.write(study_obj, res_out, study_path=path)
+        b = _best_trial(study_obj)
+        return Result(path, res_out, len(_complete(study_obj)), computed,
+                      time.time() - t0, b.number if b else None, b.value if b else None,
+                      dict(b.params) if b else {})
+
+
+def _best_trial(study):
+    done = _complete(study)
+    if not done:
+        return None
+    return max(done, key=lambda t: (t.value, -t.number))
+
+
+def _best(study) -> float | None:
+    b = _best_trial(study)
+    return None if b is None else b.value
+
+
+def _runs_computed(path: Path, since: float) -> int:
+    import sqlite3
+    db = sqlite3.connect(path)
+    try:
+        row = db.execute("SELECT COALESCE(SUM(computed), 0) FROM sessions WHERE "
+                         "experiment='calibrate' AND started >= ?", (since,)).fetchone()
+        return int(row[0])
+    finally:
+        db.close()
+
+
+def load(path: str | Path):
+    """An existing study file's Optuna study (read-only use: outputs, analysis)."""
+    import optuna
+    p = Path(path)
+    if not p.is_file():
+        raise StudyError(f"--study: no study at {p}")
+    with _quiet_optuna():
+        stor = storage(p)
+        if STUDY_NAME not in optuna.get_all_study_names(stor):
+            raise StudyError(f"--study: {p} holds no centipede calibrate study")
+        return optuna.load_study(study_name=STUDY_NAME, storage=stor)
+
+
+def summary_json(res: Result) -> str:
+    return json.dumps({"study": str(res.study), "out": str(res.out) if res.out else None,
+                       "complete": res.complete, "computed_runs": res.computed,
+                       "wall_s": round(res.wall_s, 1), "best_trial": res.best_number,
+                       "best_score": res.best_score, "best_params": res.best_params})
