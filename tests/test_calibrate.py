@@ -338,22 +338,38 @@ def _cli(*args, env=None, timeout=300):
     (SMOKE + ["--sampler", "grid"], "--sampler: invalid choice"),
     (["--space", str(CAL / "smoke-targets.toml"), "--targets", str(CAL / "smoke-targets.toml")],
      "objective: unknown key"),
+    (["--space", str(CAL / "smoke-space.toml"), "--targets", str(CAL / "space.toml")],
+     "enqueue: unknown key; allowed: objective, grid, target"),
 ])
-def test_cli_bad_input_is_one_line_exit_2(args, fragment, tmp_path):
-    r = _cli(*args, "--out", str(tmp_path / "o"))
-    assert r.returncode == 2, r.stderr
-    assert fragment in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+def test_cli_bad_input_is_one_line_exit_2(args, fragment, tmp_path, capsys):
+    from centipede.cli import main
+    try:
+        code = main(["calibrate", *args, "--out", str(tmp_path / "o")])
+    except SystemExit as exc:                   # argparse errors
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert fragment in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "o").exists()
 
 
-def test_cli_without_optuna_says_what_to_install(tmp_path):
-    code = ("import sys; sys.modules['optuna'] = None; from centipede.cli import main; "
-            f"sys.exit(main({['calibrate', *SMOKE, '--out', str(tmp_path)]!r}))")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       timeout=120, cwd=ROOT)
-    assert r.returncode == 2
-    assert r.stderr.strip() == ("centipede calibrate: error: needs optuna: pip install "
-                                "'centipede[calibrate]'")
+def test_cli_without_optuna_says_what_to_install(tmp_path, capsys, monkeypatch):
+    from centipede.cli import main
+    monkeypatch.setitem(sys.modules, "optuna", None)          # import optuna fails
+    assert main(["calibrate", *SMOKE, "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "centipede calibrate: error: needs optuna: pip install 'centipede[calibrate]'")
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_second_driver_on_the_same_study_is_refused(tmp_path):
+    from centipede.calibrate import study
+    db = tmp_path / "s.db"
+    with study._locked(db):
+        with pytest.raises(study.StudyError, match=r"in use by a running centipede "
+                                                   r"calibrate \(pid \d+\)"):
+            with study._locked(db):
+                pass
 
 
 def _states(db: Path) -> dict[str, int]:

@@ -148,30 +148,56 @@ def _finding_fn(fid: str):
     return next(f[4] for f in FINDINGS if f[0] == fid)
 
 
-def _judge(fid: str, datasets: Mapping[str, Any]) -> tuple[bool | None, str]:
-    from ..sweep.report import NA, Data
+def _loaded(datasets: Mapping[str, Any]):
+    """A report ``Data`` over datasets in memory (no store); it caches its condition
+    tables, so build one per set of datasets and share it between findings."""
+    from ..sweep.report import Data
 
     class Loaded(Data):
-        def __init__(self, ds):                # datasets in memory, no store
+        def __init__(self, ds):
             self.store = None
             self.held = set(ds)
             self._ds = dict(ds)
+    return Loaded(datasets)
+
+
+class Views:
+    """The grids of one physics, pooled and one trial (seed) at a time, as report Data."""
+
+    def __init__(self, datasets: Mapping[str, Any]):
+        self.datasets = dict(datasets)
+        self.trials = min((ds.sizes["trial"] for ds in datasets.values()), default=0)
+        self._cache: dict = {}
+
+    def get(self, experiments: Sequence[str], trial: int | None):
+        key = (tuple(experiments), trial)
+        if key not in self._cache:
+            need = {e: self.datasets[e] for e in experiments}
+            if trial is not None:
+                need = {e: ds.isel(trial=[trial]) for e, ds in need.items()}
+            self._cache[key] = _loaded(need)
+        return self._cache[key]
+
+
+def _judge(fid: str, d) -> tuple[bool | None, str]:
+    from ..sweep.report import NA
     try:
-        holds, numbers = _finding_fn(fid)(Loaded(datasets))
+        holds, numbers = _finding_fn(fid)(d)
     except NA as why:
         return None, f"n/a: {why}"
     return bool(holds), numbers
 
 
-def finding_outcome(target: Finding, datasets: Mapping[str, Any]) -> Outcome:
-    """Evaluate a finding on its grid(s) (``datasets``: experiment -> xarray.Dataset): it
-    holds if the report's evaluator says so on all trials pooled; its support is the share
-    of single-trial grids (one seed each) on which it holds."""
-    need = {e: datasets[e] for e in target.experiments}
-    holds, numbers = _judge(target.finding, need)
-    trials = min(ds.sizes["trial"] for ds in need.values())
-    per = [_judge(target.finding, {e: ds.isel(trial=[k]) for e, ds in need.items()})[0]
-           for k in range(trials)]
+def finding_outcome(target: Finding, datasets: Mapping[str, Any] | Views) -> Outcome:
+    """Evaluate a finding on its grid(s) (``datasets``: experiment -> xarray.Dataset, or
+    shared ``Views``): it holds if the report's evaluator says so on all trials pooled;
+    its support is the share of single-trial grids (one seed each) on which it holds."""
+    views = datasets if isinstance(datasets, Views) else Views(
+        {e: datasets[e] for e in target.experiments})
+    exps = target.experiments
+    holds, numbers = _judge(target.finding, views.get(exps, None))
+    trials = min(views.datasets[e].sizes["trial"] for e in exps)
+    per = [_judge(target.finding, views.get(exps, k))[0] for k in range(trials)]
     support = sum(p is True for p in per) / trials
     return Outcome(holds is True, support,
                    f"{numbers} (single seeds: {sum(p is True for p in per)}/{trials})")
@@ -284,6 +310,7 @@ def judge(targets: Targets, p: Plan, summaries: Mapping[str, Mapping | None]
                              "status": s["status"] if s else "failed", "attempts": 1,
                              "summary": s})
             datasets[name] = data.dataset(spec, rows)
+        views = Views(datasets)
         for t in targets.targets:
             if isinstance(t, Condition):
                 runs = [summaries.get(k) for k in p.conditions[(t.name, physics)]]
@@ -291,7 +318,7 @@ def judge(targets: Targets, p: Plan, summaries: Mapping[str, Mapping | None]
                          if t.farther_than else None)
                 out[t.name][physics] = condition_outcome(t, runs, other)
             else:
-                out[t.name][physics] = finding_outcome(t, datasets)
+                out[t.name][physics] = finding_outcome(t, views)
     return out
 
 
