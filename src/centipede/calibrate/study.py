@@ -254,12 +254,17 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
                 return ev.score
 
             try:
+                stuck = 0
                 while done < trials:
                     s = optuna.load_study(study_name=STUDY_NAME, storage=stor,
                                           sampler=make_sampler(sampler, seed + done))
                     s.optimize(objective, n_trials=1, gc_after_trial=False)
                     run_here += 1
                     now = len(_complete(study_obj))
+                    stuck = 0 if now > done else stuck + 1
+                    if stuck >= 3:
+                        raise StudyError(f"--study: {stuck} trials in a row did not finish "
+                                         f"(see {path}); is the objective failing?")
                     bar.update(max(0, min(now, trials) - min(done, trials)))
                     done = now
                     best = _best(study_obj)
