@@ -161,7 +161,9 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
          f"- space: `{study.user_attrs.get('space_path', '')}`; targets: "
          f"`{study.user_attrs.get('targets_path', '')}`",
          f"- sampler: {ident['sampler']}, seed {ident['seed']}",
-         f"- finished trials: {len(trials)} ({failed} failed and retried)",
+         f"- finished trials: {len(trials)}"
+         + (f" ({failed} cut off by an interruption; each is requeued with its parameters "
+            f"and runs first when the study goes on)" if failed else ""),
          f"- wall time: {wall:.0f} s ({wall / 60:.1f} min) over {len(sessions)} "
          f"invocation(s)"]
     if cmds:
@@ -217,8 +219,9 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
     L += ["## Figures", "", f"![best so far]({CURVE})", "", f"![importances]({IMPORTANCE})",
           ""]
     if imp:
-        L += ["Importances (PED-ANOVA): " + ", ".join(f"`{k}` {v:.2f}" for k, v in imp.items()),
-              ""]
+        L += ["Importances (PED-ANOVA): " + ", ".join(f"`{k}` {v:.2f}" for k, v in imp.items())
+              + (f" — from only {len(trials)} trials (PED-ANOVA compares the best 10 % with "
+                 f"all), so read them as a hint" if len(trials) < 30 else ""), ""]
     L += ["## Files", "",
           f"- `{BEST}`: the best setting (`centipede run --config {BEST}`)",
           f"- `{TRIALS}`: one row per finished trial (parameters, score, every target)",

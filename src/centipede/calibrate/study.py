@@ -273,8 +273,8 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
                     note(run_here)
             finally:
                 bar.close()
-                if run_here == 0:
-                    note(0)
+                with contextlib.suppress(Exception):     # wall time of a cut-off trial too
+                    note(run_here)
         with contextlib.suppress(Exception):
             computed = _runs_computed(path, t0)
         res_out = None
