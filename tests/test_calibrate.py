@@ -440,3 +440,30 @@ def test_smoke_study_killed_mid_run_resumes_without_losing_trials(tmp_path):
     summary = json.loads(r.stdout)
     assert summary["complete"] == 4 and summary["computed_runs"] == 0
     assert (out / "trials.csv").exists() and _values(db) == after
+
+
+def test_cmaes_and_random_samplers_run_within_the_space(tmp_path, monkeypatch):
+    from centipede.calibrate import study
+    monkeypatch.setattr(study, "evaluate", _fake_evaluate)
+    sp = parse_space({"parameters": {"physics.hip_scale": {"low": 0.3, "high": 1.2},
+                                     "physics.knee_scale": {"low": 0.1, "high": 0.5}}})
+    tg = load_targets(CAL / "smoke-targets.toml")
+    kinds = ["random"]
+    try:
+        import cmaes  # noqa: F401 - Optuna's CMA-ES needs it
+        kinds.append("cmaes")
+    except ImportError:
+        with pytest.raises(study.StudyError, match="pip install cmaes"):
+            study.calibrate(space=sp, targets=tg, trials=1, study=tmp_path / "c.db",
+                            sampler="cmaes", progress=False)
+    for kind in kinds:
+        r = study.calibrate(space=sp, targets=tg, trials=5, study=tmp_path / f"{kind}.db",
+                            sampler=kind, progress=False)
+        assert r.complete == 5
+        for t in study._complete(study.load(tmp_path / f"{kind}.db")):
+            assert 0.3 <= t.params["physics.hip_scale"] <= 1.2
+            assert 0.1 <= t.params["physics.knee_scale"] <= 0.5
+    with pytest.raises(study.StudyError, match="--sampler: .* was created with sampler "
+                                               "random"):
+        study.calibrate(space=sp, targets=tg, trials=6, study=tmp_path / "random.db",
+                        sampler="tpe", progress=False)

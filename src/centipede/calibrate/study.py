@@ -65,6 +65,11 @@ def make_sampler(kind: str, seed: int):
     if kind == "tpe":
         return optuna.samplers.TPESampler(seed=seed)
     if kind == "cmaes":
+        try:
+            import cmaes  # noqa: F401 - Optuna's CMA-ES sampler is built on it
+        except ImportError:
+            raise StudyError("--sampler: cmaes needs the cmaes package: pip install "
+                             "cmaes") from None
         return optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)
     if kind == "random":
         return optuna.samplers.RandomSampler(seed=seed)
