@@ -293,9 +293,11 @@ class _Stop(BaseException):
     pass
 
 
-def test_interrupted_study_resumes_with_the_same_proposals(tmp_path, monkeypatch):
+@pytest.mark.parametrize("cut", [1, 4])        # during the first enqueued; a sampled one
+def test_interrupted_study_resumes_with_the_same_proposals(tmp_path, monkeypatch, cut):
     from centipede.calibrate import study
-    sp = load_space(CAL / "smoke-space.toml")
+    sp = parse_space({"parameters": {"physics.hip_scale": {"low": 0.3, "high": 1.2}},
+                      "enqueue_defaults": True, "enqueue": [{"physics.hip_scale": 1.1}]})
     tg = load_targets(CAL / "smoke-targets.toml")
     monkeypatch.setattr(study, "evaluate", _fake_evaluate)
     a = study.calibrate(space=sp, targets=tg, trials=6, study=tmp_path / "a.db",
@@ -304,8 +306,8 @@ def test_interrupted_study_resumes_with_the_same_proposals(tmp_path, monkeypatch
 
     def dying(*args, **kw):
         calls["n"] += 1
-        if calls["n"] == 4:
-            raise _Stop()              # like a kill in the middle of the 4th trial
+        if calls["n"] == cut:
+            raise _Stop()              # like a kill in the middle of a trial
         return _fake_evaluate(*args, **kw)
     monkeypatch.setattr(study, "evaluate", dying)
     with pytest.raises(_Stop):
@@ -318,7 +320,8 @@ def test_interrupted_study_resumes_with_the_same_proposals(tmp_path, monkeypatch
     pa = [t.params for t in study._complete(study.load(tmp_path / "a.db"))]
     sb = study.load(tmp_path / "b.db")
     pb = [t.params for t in sorted(study._complete(sb), key=lambda t: t.number)]
-    assert pa == pb and pa[0] == {"physics.hip_scale": 0.6}
+    assert pa == pb
+    assert pa[:2] == [{"physics.hip_scale": 0.6}, {"physics.hip_scale": 1.1}]
     states = [t.state.name for t in sb.get_trials()]
     assert states.count("FAIL") == 1 and len(states) == 7
     assert a.best_score == b.best_score

@@ -108,7 +108,7 @@ def _locked(path: Path):
 def _quiet_optuna():
     import optuna
     level = optuna.logging.get_verbosity()
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    optuna.logging.set_verbosity(optuna.logging.ERROR)    # no per-trial chatter
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
         warnings.filterwarnings("ignore", category=FutureWarning, module="optuna")
@@ -187,9 +187,25 @@ def _open_study(path: Path, space: Space, targets: Targets, sampler: str, seed: 
     study.set_user_attr("space_path", space.path)
     study.set_user_attr("targets_path", targets.path)
     study.set_user_attr("sessions", [])
-    for values in space.enqueue:
-        study.enqueue_trial(dict(values))
     return study, stor
+
+
+def _enqueue_next(study, space: Space) -> None:
+    """Queue the next of the space's enqueued settings, once nothing else waits: a
+    requeued (cut-off) trial runs before it, so the order of settings is that of an
+    uninterrupted study. An enqueued trial is known by Optuna's ``fixed_params``."""
+    from optuna.trial import TrialState
+    trials = study.get_trials(deepcopy=False)
+    if any(t.state == TrialState.WAITING for t in trials):
+        return
+    key = lambda d: json.dumps(d, sort_keys=True, default=str)          # noqa: E731
+    have = {key(t.system_attrs["fixed_params"]) for t in trials
+            if t.state in (TrialState.COMPLETE, TrialState.RUNNING)
+            and "fixed_params" in t.system_attrs}
+    for values in space.enqueue:
+        if key(dict(values)) not in have:
+            study.enqueue_trial(dict(values))
+            return
 
 
 def _suggest(trial, space: Space) -> dict[str, Any]:
@@ -261,6 +277,7 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
             try:
                 stuck = 0
                 while done < trials:
+                    _enqueue_next(study_obj, space)
                     s = optuna.load_study(study_name=STUDY_NAME, storage=stor,
                                           sampler=make_sampler(sampler, seed + done))
                     s.optimize(objective, n_trials=1, gc_after_trial=False)
