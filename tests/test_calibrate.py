@@ -13,10 +13,10 @@ from pathlib import Path
 import pytest
 
 from centipede import ConfigError, load_toml, resolve
-from centipede.calibrate import objective, space as space_mod, targets as targets_mod
+from centipede.calibrate import objective
 from centipede.calibrate.objective import Outcome, condition_outcome, score
 from centipede.calibrate.space import load_space, parse_space
-from centipede.calibrate.targets import Condition, load_targets, parse_targets
+from centipede.calibrate.targets import load_targets, parse_targets
 
 ROOT = Path(__file__).resolve().parents[1]
 CAL = ROOT / "calibration"

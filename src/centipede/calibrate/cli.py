@@ -3,7 +3,6 @@ parser; Optuna (the ``[calibrate]`` extra) is imported only when it runs."""
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from .study import SAMPLERS
