@@ -69,11 +69,15 @@ class _Recorder:
         """Steps [0, last) of simulation ``sim`` that were kept, as SPEC arrays."""
         start = max(0, last - self.size)
         rows = slice(0, last) if last <= self.size else np.arange(start, last) % self.size
-        r = self.buf[rows, sim]
+        return self.arrays(self.buf[rows, sim], np.arange(start, last) * control_dt)
+
+    @staticmethod
+    def arrays(r: np.ndarray, t: np.ndarray) -> dict[str, np.ndarray]:
+        """Recorder rows (T, N, REC_COLS) at times t (T,) as SPEC arrays."""
         front, back = _segment_points(r[..., REC_FRONT:REC_FRONT + 3],
                                       r[..., REC_BACK:REC_BACK + 3])
         return {
-            "t": np.arange(start, last) * control_dt,
+            "t": t,
             "phase_left": r[..., REC_THETA],
             "phase_right": r[..., REC_THETA + 1],
             "segment_front": front,
@@ -122,24 +126,34 @@ def pack_indices(lay: model.Layout) -> np.ndarray:
 
 
 @njit(cache=True)
-def _tick(k, row, sd, ctrl, theta, history, total, p, geo, ix, rec):
-    """Sensors -> controller -> actuators for every simulation, and the recorder row
-    (skipped when row < 0). geo: (B, 2) segment pitch and trunk width; ix: the packed
-    indices (pack_indices); rec: the recorder's buffer."""
-    nb, n = theta.shape[0], theta.shape[1]
-    force = np.empty((nb, n, 2))
-    length = np.empty((nb, n - 1, 2))
-    for b in range(nb):
-        for i in range(n):
+def norm3(fx, fy, fz):
+    """|f| of a contact force, as the controller reads it (the one formula for it)."""
+    return math.sqrt(fx * fx + fy * fy + fz * fz)
+
+
+@njit(cache=True)
+def _sense(sd, ix, force, length):
+    """Foot-force magnitudes (B, N, 2) and muscle lengths (B, N-1, 2) from sensordata,
+    written into ``force`` and ``length``: what the controller reads."""
+    for b in range(sd.shape[0]):
+        for i in range(force.shape[1]):
             for s in range(2):
                 c = IX_FOOT + 3 * s
-                fx, fy, fz = sd[b, ix[i, c]], sd[b, ix[i, c + 1]], sd[b, ix[i, c + 2]]
-                force[b, i, s] = math.sqrt(fx * fx + fy * fy + fz * fz)
-        for j in range(n - 1):
+                force[b, i, s] = norm3(sd[b, ix[i, c]], sd[b, ix[i, c + 1]],
+                                       sd[b, ix[i, c + 2]])
+        for j in range(length.shape[1]):
             for s in range(2):
                 length[b, j, s] = sd[b, ix[j, IX_LEN + s]]
-    new, muscle, hip, knee = controller.step(theta, history, total, k, force, length, p)
-    for b in range(nb):
+
+
+@njit(cache=True)
+def actuate(ctrl, muscle, hip, knee, geo, ix):
+    """Write the targets into ctrl, (B, nu): muscle target lengths (B, N-1, 2) become
+    each connection's slide and yaw drive, hip and knee targets (B, N, 2, rad) the leg
+    servos'. geo: (B, 2) segment pitch and trunk width. Shared by the runner and the
+    Gymnasium environment, so both apply the same targets identically."""
+    n = hip.shape[1]
+    for b in range(ctrl.shape[0]):
         pitch, width = geo[b, 0], geo[b, 1]
         for j in range(n - 1):
             ml, mr = muscle[b, j, 0], muscle[b, j, 1]
@@ -150,18 +164,38 @@ def _tick(k, row, sd, ctrl, theta, history, total, p, geo, ix, rec):
             for s in range(2):
                 ctrl[b, ix[i, IX_HIP + s]] = hip[b, i, s]
                 ctrl[b, ix[i, IX_KNEE + s]] = knee[b, i, s]
+
+
+@njit(cache=True)
+def record(row, sd, theta, force, length, ix, rec):
+    """Recorder row ``row`` of every simulation (rows: sim, per-sim arrays)."""
+    for b in range(sd.shape[0]):
+        r = row[b]
+        for i in range(theta.shape[1]):
+            for s in range(2):
+                rec[r, b, i, REC_THETA + s] = theta[b, i, s]
+                rec[r, b, i, REC_FORCE + s] = force[b, i, s]
+            for d in range(3):
+                rec[r, b, i, REC_FRONT + d] = sd[b, ix[i, IX_FRONT + d]]
+                rec[r, b, i, REC_BACK + d] = sd[b, ix[i, IX_BACK + d]]
+        for j in range(length.shape[1]):
+            for s in range(2):
+                rec[r, b, j, REC_LENGTH + s] = length[b, j, s]
+
+
+@njit(cache=True)
+def _tick(k, row, sd, ctrl, theta, history, total, p, geo, ix, rec):
+    """Sensors -> controller -> actuators for every simulation, and the recorder row
+    (skipped when row < 0). geo: (B, 2) segment pitch and trunk width; ix: the packed
+    indices (pack_indices); rec: the recorder's buffer."""
+    nb, n = theta.shape[0], theta.shape[1]
+    force = np.empty((nb, n, 2))
+    length = np.empty((nb, n - 1, 2))
+    _sense(sd, ix, force, length)
+    new, muscle, hip, knee = controller.step(theta, history, total, k, force, length, p)
+    actuate(ctrl, muscle, hip, knee, geo, ix)
     if row >= 0:
-        for b in range(nb):
-            for i in range(n):
-                for s in range(2):
-                    rec[row, b, i, REC_THETA + s] = theta[b, i, s]
-                    rec[row, b, i, REC_FORCE + s] = force[b, i, s]
-                for d in range(3):
-                    rec[row, b, i, REC_FRONT + d] = sd[b, ix[i, IX_FRONT + d]]
-                    rec[row, b, i, REC_BACK + d] = sd[b, ix[i, IX_BACK + d]]
-            for j in range(n - 1):
-                for s in range(2):
-                    rec[row, b, j, REC_LENGTH + s] = length[b, j, s]
+        record(np.full(nb, row), sd, theta, force, length, ix, rec)
     theta[:] = new
 
 
@@ -234,18 +268,47 @@ def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1, record: str = "ful
         return _run_batch(list(cfgs), nthread, record, frame_rate, record_controls)
 
 
-def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Result]:
+def open_batch(cfgs: Sequence[RunConfig], nthread: int = 1):
+    """(batch, models, layout): a ``mujoco.batch.Batch`` of the runs' compiled models,
+    not yet reset (bind its outputs first, so that the reset's forward pass fills
+    them). Shared by the runner and the Gymnasium environment."""
     _check_batchable(cfgs)
-    wall0 = time.perf_counter()
     built = _models(cfgs)
     models = [m for m, _ in built]
-    lay = built[0][1]
+    batch = mujoco.batch.Batch(models[0], nsim=len(cfgs), nthread=nthread)
+    if any(m is not models[0] for m in models):
+        batch.set_models(models)
+    return batch, models, built[0][1]
+
+
+def physics_step(batch, ids, nsub: int) -> list[tuple[int, str]]:
+    """Advance simulations ``ids`` (None: all) by one control step of ``nsub`` physics
+    steps; the (simulation, reason) of those MuJoCo raised an error in."""
+    try:
+        batch.step(ids=ids, nstep=nsub)
+    except mujoco.batch.SimulationError as exc:
+        return [(int(i), f"MuJoCo error: {batch.error(int(i))}") for i in exc.ids]
+    return []
+
+
+def health(batch, i: int, sd: np.ndarray, qvel: np.ndarray, lay: model.Layout,
+           pole: "_Pole | None", t: float) -> tuple[str, str] | None:
+    """(status, reason) if simulation ``i`` must stop at time t: "unstable" (see
+    _unhealthy) or, climbing, "fell"; None while it may run on."""
+    why = _unhealthy(batch.warning[i], sd, qvel, lay)
+    if why:
+        return "unstable", why
+    if pole is not None and pole.fallen(sd, lay):
+        return "fell", f"lost the pole at t={t:.2f} s"
+    return None
+
+
+def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Result]:
+    wall0 = time.perf_counter()
+    batch, models, lay = open_batch(cfgs, nthread)
     ref = cfgs[0]
     b, n, steps, nsub = len(cfgs), ref.body.segments, ref.sim.steps, ref.substeps
 
-    batch = mujoco.batch.Batch(models[0], nsim=b, nthread=nthread)
-    if any(m is not models[0] for m in models):
-        batch.set_models(models)
     # outputs bound before the reset, so that its forward pass fills them
     sensordata = batch.bind("sensordata")
     qvel = batch.bind("qvel")
@@ -292,21 +355,16 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
               ix, rec.buf)
         if extras and controls is not None:
             controls[k] = ctrl
-        try:
-            batch.step(ids=ids, nstep=nsub)
-        except mujoco.batch.SimulationError as exc:
-            for i in exc.ids:
-                halt(int(i), k + 1, "unstable", f"MuJoCo error: {batch.error(int(i))}")
+        for i, why in physics_step(batch, ids, nsub):
+            halt(i, k + 1, "unstable", why)
         if (k + 1) % CHECK_EVERY == 0 or k + 1 == steps:
             for i in live:
                 if status[i] != "ok":
                     continue
-                why = _unhealthy(batch.warning[i], sensordata[i], qvel[i], lay)
-                if why:
-                    halt(i, k + 1, "unstable", why)
-                elif poles[i] is not None and poles[i].fallen(sensordata[i], lay):
-                    halt(i, k + 1, "fell",
-                         f"lost the pole at t={(k + 1) * ref.sim.control_dt:.2f} s")
+                bad = health(batch, i, sensordata[i], qvel[i], lay, poles[i],
+                             (k + 1) * ref.sim.control_dt)
+                if bad:
+                    halt(i, k + 1, *bad)
         if stopped:
             stopped.clear()
             live = [i for i in live if status[i] == "ok"]
