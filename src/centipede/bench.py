@@ -128,6 +128,55 @@ def bench(*, repeat: int = 3, duration: float = 100.0, batch: int = 8) -> dict:
     return out
 
 
+def gym_throughput(cfg: RunConfig, *, batch: int = 8, repeat: int = 3) -> dict:
+    """The Gymnasium vector env (``centipede.gym``, ``batch`` worlds in one mujoco.batch)
+    driven by its PaperController against ``run_batch`` for the same ``batch`` runs
+    (seeds 0..batch-1), alternated ``repeat`` times: the best evaluations per second of
+    each, their ratio, and whether the env's distances equal the runner's to the bit."""
+    from . import gym as cgym
+    cfgs = [cfg.replace(sim={"seed": s}) for s in range(batch)]
+
+    def episodes(c: RunConfig) -> np.ndarray:
+        env = cgym.CentipedeVectorEnv(batch, config=c)
+        obs, _ = env.reset(seed=0)
+        policy = cgym.PaperController(env)
+        policy.reset(seed=0)
+        done, dist = np.zeros(batch, dtype=bool), np.full(batch, np.nan)
+        while not done.all():
+            obs, _, term, trunc, info = env.step(policy(obs))
+            end = (term | trunc) & ~done
+            dist[end] = info["distance"][end]
+            done |= end
+        env.close()
+        return dist
+
+    short = cfg.replace(sim={"duration": 0.2})           # compile and cache first
+    sim.run_batch([short] * batch, record="tail")
+    episodes(short)
+    runner, env = 0.0, 0.0
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        res = sim.run_batch(cfgs, record="tail")
+        runner = max(runner, batch / (time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        dist = episodes(cfg)
+        env = max(env, batch / (time.perf_counter() - t0))
+    ref = np.array([np.nan if r.summary["distance"] is None else r.summary["distance"]
+                    for r in res])
+    return {"batch_size": batch, "run_batch_evals_per_s": runner,
+            "vector_env_evals_per_s": env, "vector_env_ratio": env / runner,
+            "distances_equal": bool(np.array_equal(dist, ref, equal_nan=True))}
+
+
+def gym_bench(*, repeat: int = 3, duration: float = 100.0, batch: int = 8) -> dict:
+    """gym_throughput for both bench scenarios."""
+    out = {name: gym_throughput(resolve(duration=duration, **flat), batch=batch,
+                                repeat=repeat) for name, flat in SCENARIOS.items()}
+    out["cpu_count"] = os.cpu_count()
+    out["mujoco"] = mujoco.__version__
+    return out
+
+
 def scaling(*, duration: float = 20.0) -> list[dict]:
     """Real-time factor of one evaluation against segment count and leg length."""
     rows = []

@@ -195,6 +195,21 @@ def cmd_bench(args) -> int:
         return 0
     if not (0.2 <= args.duration <= 10000):
         raise ConfigError("--duration", f"must be a number in [0.2, 10000], got {args.duration}")
+    if args.gym:
+        try:
+            result = bench.gym_bench(repeat=args.repeat, duration=args.duration)
+        except ImportError as exc:
+            raise UsageError(f"--gym: {exc}") from None
+        if args.json:
+            print(json.dumps(result))
+        else:
+            for name in bench.SCENARIOS:
+                r = result[name]
+                print(f"{name:<6s} {r['batch_size']} worlds: run_batch "
+                      f"{r['run_batch_evals_per_s']:.2f} evals/s, vector env "
+                      f"{r['vector_env_evals_per_s']:.2f} evals/s, ratio "
+                      f"{r['vector_env_ratio']:.3f}, distances equal: {r['distances_equal']}")
+        return 0
     result = bench.bench(repeat=args.repeat, duration=args.duration)
     print(json.dumps(result, indent=None if args.json else 2) if args.json
           else bench.format_table(result))
@@ -307,6 +322,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="simulated seconds per evaluation (default 100, the paper's)")
     b.add_argument("--scaling", action="store_true",
                    help="instead: real-time factor against segments (6-48) and leg length")
+    b.add_argument("--gym", action="store_true",
+                   help="instead: the Gymnasium vector env of 8 worlds driven by the paper's "
+                        "controller against run_batch for the same 8 runs (throughput ratio; "
+                        "needs centipede[gym])")
     b.set_defaults(func=cmd_bench)
 
     from .sweep.cli import register as register_sweeps   # sweep, sweep-status, export, ...
