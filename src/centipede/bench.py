@@ -153,18 +153,23 @@ def gym_throughput(cfg: RunConfig, *, batch: int = 8, repeat: int = 3) -> dict:
     short = cfg.replace(sim={"duration": 0.2})           # compile and cache first
     sim.run_batch([short] * batch, record="tail")
     episodes(short)
-    runner, env = 0.0, 0.0
+    # alternated; the best of each. CPU seconds as well as wall seconds: both run on one
+    # thread, and on a shared machine the CPU time is what load does not inflate
+    best = {"runner": [0.0, 0.0], "env": [0.0, 0.0]}
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        res = sim.run_batch(cfgs, record="tail")
-        runner = max(runner, batch / (time.perf_counter() - t0))
-        t0 = time.perf_counter()
-        dist = episodes(cfg)
-        env = max(env, batch / (time.perf_counter() - t0))
+        for name in ("runner", "env"):
+            w0, c0 = time.perf_counter(), time.process_time()
+            if name == "runner":
+                res = sim.run_batch(cfgs, record="tail")
+            else:
+                dist = episodes(cfg)
+            rates = (batch / (time.perf_counter() - w0), batch / (time.process_time() - c0))
+            best[name] = [max(a, r) for a, r in zip(best[name], rates)]
     ref = np.array([np.nan if r.summary["distance"] is None else r.summary["distance"]
                     for r in res])
-    return {"batch_size": batch, "run_batch_evals_per_s": runner,
-            "vector_env_evals_per_s": env, "vector_env_ratio": env / runner,
+    (rw, rc), (ew, ec) = best["runner"], best["env"]
+    return {"batch_size": batch, "run_batch_evals_per_s": rw, "vector_env_evals_per_s": ew,
+            "vector_env_ratio": ew / rw, "vector_env_ratio_cpu": ec / rc,
             "distances_equal": bool(np.array_equal(dist, ref, equal_nan=True))}
 
 

@@ -208,7 +208,8 @@ def cmd_bench(args) -> int:
                 print(f"{name:<6s} {r['batch_size']} worlds: run_batch "
                       f"{r['run_batch_evals_per_s']:.2f} evals/s, vector env "
                       f"{r['vector_env_evals_per_s']:.2f} evals/s, ratio "
-                      f"{r['vector_env_ratio']:.3f}, distances equal: {r['distances_equal']}")
+                      f"{r['vector_env_ratio']:.3f} (CPU time {r['vector_env_ratio_cpu']:.3f}),"
+                      f" distances equal: {r['distances_equal']}")
         return 0
     result = bench.bench(repeat=args.repeat, duration=args.duration)
     print(json.dumps(result, indent=None if args.json else 2) if args.json

@@ -11,7 +11,7 @@
         obs, reward, terminated, truncated, info = env.step(policy(obs))
         if terminated or truncated:
             break
-    info["distance"]        # == centipede.simulate(leg_length=6, duration=20).summary["distance"]
+    info["distance"]   # == centipede.simulate(leg_length=6, duration=20).summary["distance"]
 
 ``centipede/Walk-v0`` and ``centipede/Climb-v0`` are built from the same resolved config as
 ``centipede run`` (a TOML path, mapping or RunConfig, plus the flat keywords of
@@ -73,10 +73,6 @@ def _config(config, scenario: str | None, flat: Mapping[str, Any]) -> RunConfig:
             raise ConfigError(key, "a controller setting belongs to the policy, not the "
                               f"environment: PaperController(env, {key}=...)")
     if scenario is not None:
-        if flat.get("scenario") not in (None, scenario):
-            raise ConfigError("scenario", f"is fixed to {scenario!r} by this environment "
-                              f"id (centipede/{'Walk' if scenario == 'walk' else 'Climb'}"
-                              "-v0)")
         flat = dict(flat, scenario=scenario)
     if isinstance(config, RunConfig):
         return resolve(config.to_dict(), **flat)
@@ -313,7 +309,8 @@ class _Worlds:
                  ctrl_cost_weight: float, check_every: int):
         if reward not in REWARDS:
             raise ConfigError("reward", f"must be one of {', '.join(REWARDS)}; got {reward!r}")
-        if isinstance(check_every, bool) or not isinstance(check_every, int) or check_every < 1:
+        if isinstance(check_every, bool) or not isinstance(check_every, int) \
+                or check_every < 1:
             raise ConfigError("check_every", f"must be an integer >= 1, got {check_every!r}")
         if not (isinstance(ctrl_cost_weight, (int, float)) and ctrl_cost_weight >= 0
                 and math.isfinite(ctrl_cost_weight)):
@@ -847,28 +844,47 @@ class PaperController:
             self._restart(int(i))
         self._fresh[:] = False
         s = self._state
-        action = _paper(s.theta, s.history, s.total, self._k,
-                        np.asarray(obs["foot_force"], dtype=np.float64).reshape(b, self.n, 2, 3),
-                        np.asarray(obs["muscle_length"], dtype=np.float64).reshape(
-                            b, self.n - 1, 2), self._p, self._pitch, self._exact)
+        force = np.asarray(obs["foot_force"], dtype=np.float64).reshape(b, self.n, 2, 3)
+        length = np.asarray(obs["muscle_length"], dtype=np.float64).reshape(b, self.n - 1, 2)
+        action = _paper(s.theta, s.history, s.total, self._k, force, length, self._p,
+                        self._pitch, self._exact)
         self._k += 1
         return action if self.vector else action[0]
 
 
-def _make_vec(num_envs: int = 1, **kwargs) -> CentipedeVectorEnv:
-    """gym.make_vec's entry point (the spec's kwargs carry the scenario)."""
-    kwargs.pop("max_episode_steps", None)
-    return CentipedeVectorEnv(num_envs, **kwargs)
+def _by_id(scenario: str, make, kwargs: dict):
+    given = kwargs.pop("scenario", None)
+    if given not in (None, scenario):
+        raise ConfigError("scenario", f"is fixed to {scenario!r} by this environment id "
+                          f"(centipede/{'Walk' if scenario == 'walk' else 'Climb'}-v0)")
+    kwargs.pop("max_episode_steps", None)        # the config's duration truncates
+    return make(scenario=scenario, **kwargs)
+
+
+# entry points of the registered ids (gym.make and gym.make_vec)
+def _walk(**kwargs) -> CentipedeEnv:
+    return _by_id("walk", CentipedeEnv, kwargs)
+
+
+def _climb(**kwargs) -> CentipedeEnv:
+    return _by_id("climb", CentipedeEnv, kwargs)
+
+
+def _walk_vec(num_envs: int = 1, **kwargs) -> CentipedeVectorEnv:
+    return _by_id("walk", lambda **kw: CentipedeVectorEnv(num_envs, **kw), kwargs)
+
+
+def _climb_vec(num_envs: int = 1, **kwargs) -> CentipedeVectorEnv:
+    return _by_id("climb", lambda **kw: CentipedeVectorEnv(num_envs, **kw), kwargs)
 
 
 def register() -> None:
     """Register centipede/Walk-v0 and centipede/Climb-v0 (done on import)."""
+    makers = {"walk": (_walk, _walk_vec), "climb": (_climb, _climb_vec)}
     for env_id, scenario in ENV_IDS.items():
-        if env_id in gymnasium.registry:
-            continue
-        gymnasium.register(id=env_id, entry_point=CentipedeEnv,
-                           vector_entry_point=_make_vec,
-                           kwargs={"scenario": scenario})
+        single, vector = makers[scenario]
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point=single, vector_entry_point=vector)
 
 
 register()
