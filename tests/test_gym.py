@@ -126,9 +126,11 @@ def test_spaces_documented_and_bounded():
     parts["muscle"][4, 1] = 0.75
     t = u.targets(a)
     fold = np.radians(u.config.scenario.fold)
-    assert t["hip"][3, 1] == 0.5 * cg.HIP_RANGE and t["hip"][0, 0] == 0.0
-    assert t["foot"][2, 0] == -0.25 * cg.FOOT_RANGE - fold and t["foot"][0, 0] == -fold
-    assert t["muscle"][4, 1] == u.config.body.pitch + 0.75 * cg.MUSCLE_RANGE
+    scale = cg.ACTION_SCALE
+    assert u.action_scale == scale == {"hip": 1.0, "foot": 1.0, "muscle": 2.0}
+    assert t["hip"][3, 1] == 0.5 * scale["hip"] and t["hip"][0, 0] == 0.0
+    assert t["foot"][2, 0] == -0.25 * scale["foot"] - fold and t["foot"][0, 0] == -fold
+    assert t["muscle"][4, 1] == u.config.body.pitch + 0.75 * scale["muscle"]
 
     # observations stay in the space; the paper's actions stay in the box
     policy = cg.PaperController(env, **HOLDS_POLICY)
@@ -144,6 +146,33 @@ def test_spaces_documented_and_bounded():
     assert np.allclose(np.diff(times), 0.02)
     # nothing constant: the creature moves and reads its feet
     assert np.ptp(obs["trunk_position"]) > 0 and np.any(obs["foot_force"] != 0)
+
+
+def test_action_scale_is_configurable_and_exact():
+    with pytest.raises(ConfigError, match="action_scale.muscle"):
+        gym.make(WALK, action_scale={"muscle": 3.0})        # not a power of two
+    with pytest.raises(ConfigError, match="action_scale.knee"):
+        gym.make(WALK, action_scale={"knee": 1.0})
+    flat = dict(duration=2.0)
+    with pytest.raises(ConfigError, match="alpha_leg"):
+        cg.PaperController(gym.make(WALK, action_scale={"hip": 0.25}, **flat))  # 14.3 deg
+    env = gym.make(WALK, action_scale={"muscle": 4.0, "hip": 0.5}, **flat)
+    assert env.unwrapped.action_scale == {"hip": 0.5, "foot": 1.0, "muscle": 4.0}
+    info, _ = episode(env, cg.PaperController(env), 0)
+    assert info["distance"] == centipede.simulate(seed=0, **flat).summary["distance"]
+
+
+def test_paper_actions_stay_in_the_box_over_the_papers_beta_range():
+    # long legs press hardest; at beta 3.1 the contraction nears 3.1, so muscle scale 4
+    env = cg.CentipedeVectorEnv(2, duration=4.0, leg_length=8.75,
+                                action_scale={"muscle": 4.0})
+    policy = cg.PaperController(env, beta=3.1)
+    obs, _ = env.reset(seed=0)
+    policy.reset(seed=0)
+    for _ in range(200):
+        action = policy(obs)
+        assert env.action_space.contains(action)
+        obs, *_ = env.step(action)
 
 
 def test_random_policy_runs_and_reports():

@@ -49,12 +49,16 @@ from .config import ConfigError, Controller, RunConfig, load_toml, resolve
 
 ENV_IDS = {"centipede/Walk-v0": "walk", "centipede/Climb-v0": "climb"}
 
-# Action scaling: physical target = neutral + RANGE * action. Powers of two, so that
-# action -> target is exact in floating point and a policy that computes physical targets
-# (PaperController) hands them over without a rounding.
-HIP_RANGE = 1.0       # rad: leg-yaw target = HIP_RANGE * a (positive: towards the tail)
-FOOT_RANGE = 1.0      # rad: foot-roll target = FOOT_RANGE * a - fold (negative: foot down)
-MUSCLE_RANGE = 2.0    # length: muscle target = pitch + MUSCLE_RANGE * a
+# Action scaling, physical target = neutral + scale * action (the env's action_scale):
+#   hip    rad     leg-yaw target = hip * a (positive: towards the tail)
+#   foot   rad     foot-roll target = foot * a - fold (negative: foot down)
+#   muscle length  muscle target = pitch + muscle * a
+# Powers of two, so that action -> target is exact in floating point and a policy that
+# computes physical targets (PaperController) hands them over without a rounding. The
+# muscle scale 2 keeps random actions mostly stable; the paper's controller stays inside
+# it for beta <= 2, and {"muscle": 4} holds it over the paper's whole beta range
+# (bench/gym_action_scale.py measures both).
+ACTION_SCALE = {"hip": 1.0, "foot": 1.0, "muscle": 2.0}
 
 REWARDS = {
     "progress": "walk: the head's displacement along its heading (the head segment's "
@@ -160,7 +164,7 @@ INFO = ("time", "distance", "height_gain") + MEASURES    # per-step info, rows o
 
 
 @njit(cache=True)
-def _targets(a, fold, pitch, n):
+def _targets(a, fold, pitch, n, scale):
     """(hip, foot, muscle, phase) of actions a (B, 6N-2): the documented scaling (the
     one place it is computed), and each leg's commanded phase atan2(foot, hip) in
     [0, 2pi) before the fold (the paper's controller's own phase when its alpha_leg
@@ -173,23 +177,23 @@ def _targets(a, fold, pitch, n):
     for b in range(nb):
         for i in range(n):
             for s in range(2):
-                h = HIP_RANGE * a[b, 2 * i + s]
-                f = FOOT_RANGE * a[b, 2 * n + 2 * i + s]
+                h = scale[0] * a[b, 2 * i + s]
+                f = scale[1] * a[b, 2 * n + 2 * i + s]
                 hip[b, i, s] = h
                 foot[b, i, s] = f - fold
                 phase[b, i, s] = math.atan2(f, h) % controller.TWO_PI
         for j in range(n - 1):
             for s in range(2):
-                muscle[b, j, s] = pitch + MUSCLE_RANGE * a[b, 4 * n + 2 * j + s]
+                muscle[b, j, s] = pitch + scale[2] * a[b, 4 * n + 2 * j + s]
     return hip, foot, muscle, phase
 
 
 @njit(cache=True)
-def _command(a, fold, pitch, sd, ix, rows, rec, force, length, ctrl, geo):
+def _command(a, fold, pitch, scale, sd, ix, rows, rec, force, length, ctrl, geo):
     """One control step's command: the runner's sensing and recorder row (the state the
     command was made in), then the actions' targets into ctrl (sim.actuate)."""
     n = force.shape[1]
-    hip, foot, muscle, phase = _targets(a, fold, pitch, n)
+    hip, foot, muscle, phase = _targets(a, fold, pitch, n, scale)
     sim._sense(sd, ix, force, length)
     sim.record(rows, sd, phase, force, length, ix, rec)
     sim.actuate(ctrl, muscle, hip, foot, geo, ix)
@@ -296,6 +300,21 @@ def _after(now, before, head0, up, climbing, dist, progress, rec, rows, t, unsta
     _live_measures(rec, rows, info)
 
 
+def _action_scale(given: Mapping[str, float] | None) -> dict[str, float]:
+    out = dict(ACTION_SCALE)
+    for key, value in (given or {}).items():
+        if key not in ACTION_SCALE:
+            raise ConfigError(f"action_scale.{key}", f"unknown part; allowed: "
+                              f"{', '.join(ACTION_SCALE)}")
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0 \
+            and math.isfinite(value) and math.frexp(value)[0] == 0.5
+        if not ok or not 1 / 16 <= value <= 16:
+            raise ConfigError(f"action_scale.{key}", "must be a power of two in [1/16, 16] "
+                              f"(so that actions map to targets exactly), got {value!r}")
+        out[key] = float(value)
+    return out
+
+
 class _Worlds:
     """B simulations of one config in one ``mujoco.batch``, stepped one control step at
     a time by actions: the engine under both environments (a single env is B = 1).
@@ -306,7 +325,8 @@ class _Worlds:
     """
 
     def __init__(self, cfg: RunConfig, b: int, *, nthread: int, reward: str,
-                 ctrl_cost_weight: float, check_every: int):
+                 ctrl_cost_weight: float, check_every: int,
+                 action_scale: Mapping[str, float] | None):
         if reward not in REWARDS:
             raise ConfigError("reward", f"must be one of {', '.join(REWARDS)}; got {reward!r}")
         if isinstance(check_every, bool) or not isinstance(check_every, int) \
@@ -316,6 +336,8 @@ class _Worlds:
                 and math.isfinite(ctrl_cost_weight)):
             raise ConfigError("ctrl_cost_weight", f"must be a number >= 0, got "
                               f"{ctrl_cost_weight!r}")
+        self.action_scale = _action_scale(action_scale)
+        self.scale = np.array([self.action_scale[k] for k in ACTION_SCALE])
         self.cfg, self.b, self.n = cfg, b, cfg.body.segments
         self.reward_kind, self.ctrl_cost_weight = reward, float(ctrl_cost_weight)
         self.check_every = check_every
@@ -378,7 +400,8 @@ class _Worlds:
         """Physical targets of actions (B, 6N-2): "hip", "foot" (rad) and "muscle"
         (length), the documented scaling."""
         a = np.ascontiguousarray(action, dtype=np.float64).reshape(-1, action_size(self.n))
-        hip, foot, muscle, _ = _targets(a, self.fold, self.cfg.body.pitch, self.n)
+        hip, foot, muscle, _ = _targets(a, self.fold, self.cfg.body.pitch, self.n,
+                                        self.scale)
         return {"hip": hip, "foot": foot, "muscle": muscle}
 
     # ---- one control step -----------------------------------------------------------
@@ -394,8 +417,8 @@ class _Worlds:
                              f"(leg yaw and foot roll of {2 * self.n} legs, "
                              f"{2 * (self.n - 1)} muscles), got {action.shape[1]}")
         sd, rows = self.sd, self.k % self.rec.size
-        _command(action, self.fold, self.cfg.body.pitch, sd, self.ix, rows, self.rec.buf,
-                 self.force, self.length, self.ctrl, self.geo)
+        _command(action, self.fold, self.cfg.body.pitch, self.scale, sd, self.ix, rows,
+                 self.rec.buf, self.force, self.length, self.ctrl, self.geo)
         before = sd[:, self.head_pair]                   # head front and back, (B, 2, 3)
         reward = np.zeros(b)
         terminated = np.zeros(b, dtype=bool)
@@ -482,9 +505,10 @@ class CentipedeEnv(gymnasium.Env):
       time (1,) simulated seconds at this control step.
       Everything is read from MuJoCo's sensor/forward stage of the last physics step,
       which is what the built-in controller reads.
-    Action (Box [-1, 1], 6N-2; see split_action): leg-yaw targets hip = HIP_RANGE * a
-      (2N), foot-roll targets FOOT_RANGE * a - fold (2N; fold only when climbing), muscle
-      target lengths pitch + MUSCLE_RANGE * a (2(N-1)); targets are not clipped.
+    Action (Box [-1, 1], 6N-2; see split_action): leg-yaw targets hip * a (2N, rad),
+      foot-roll targets foot * a - fold (2N, rad; fold only when climbing), muscle target
+      lengths pitch + muscle * a (2(N-1)), with the scales of ``action_scale`` (powers of
+      two; default ACTION_SCALE: 1 rad, 1 rad, 2); actions are applied unclipped.
     Reward (``reward``, REWARDS): "progress" or "distance", minus ctrl_cost_weight * |a|^2;
       0 on the step that goes unstable.
     terminated: fell off the pole or went unstable (``info["status"]``, ``info["reason"]``),
@@ -502,7 +526,7 @@ class CentipedeEnv(gymnasium.Env):
                  scenario: str | None = None, render_mode: str | None = None,
                  render_size: tuple[int, int] = (640, 480), reward: str = "progress",
                  ctrl_cost_weight: float = 0.0, check_every: int = sim.CHECK_EVERY,
-                 **flat: Any):
+                 action_scale: Mapping[str, float] | None = None, **flat: Any):
         self.config = _config(config, scenario, flat)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ConfigError("render_mode", "must be one of rgb_array, human; got "
@@ -510,7 +534,9 @@ class CentipedeEnv(gymnasium.Env):
         self.render_mode, self.render_size = render_mode, tuple(render_size)
         self.metadata = dict(self.metadata, render_fps=1.0 / self.config.sim.control_dt)
         self._w = _Worlds(self.config, 1, nthread=1, reward=reward,
-                          ctrl_cost_weight=ctrl_cost_weight, check_every=check_every)
+                          ctrl_cost_weight=ctrl_cost_weight, check_every=check_every,
+                          action_scale=action_scale)
+        self.action_scale = self._w.action_scale
         self.observation_space = observation_space(self.config)
         self.action_space = action_space(self.config)
         self._done = True
@@ -640,7 +666,8 @@ class CentipedeVectorEnv(VectorEnv):
                  *, scenario: str | None = None, nthread: int = 1,
                  render_mode: str | None = None, render_size: tuple[int, int] = (640, 480),
                  reward: str = "progress", ctrl_cost_weight: float = 0.0,
-                 check_every: int = sim.CHECK_EVERY, **flat: Any):
+                 check_every: int = sim.CHECK_EVERY,
+                 action_scale: Mapping[str, float] | None = None, **flat: Any):
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ConfigError("num_envs", f"must be an integer >= 1, got {num_envs!r}")
         if render_mode not in (None, "rgb_array"):
@@ -650,7 +677,9 @@ class CentipedeVectorEnv(VectorEnv):
         self.render_mode, self.render_size = render_mode, tuple(render_size)
         self.metadata = dict(self.metadata, render_fps=1.0 / self.config.sim.control_dt)
         self._w = _Worlds(self.config, num_envs, nthread=nthread, reward=reward,
-                          ctrl_cost_weight=ctrl_cost_weight, check_every=check_every)
+                          ctrl_cost_weight=ctrl_cost_weight, check_every=check_every,
+                          action_scale=action_scale)
+        self.action_scale = self._w.action_scale
         self.single_observation_space = observation_space(self.config)
         self.single_action_space = action_space(self.config)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
@@ -730,7 +759,7 @@ def _masked(infos: dict, b: int) -> dict:
 
 
 @njit(cache=True)
-def _paper(theta, history, total, k, foot_force, length, p, pitch, exact):
+def _paper(theta, history, total, k, foot_force, length, p, pitch, exact, scale):
     """One step of the paper's controller (controller.step) from observations, its
     targets as actions (B, 6N-2). foot_force (B, N, 2, 3): the magnitudes are the
     runner's (sim.norm3); exact: rest_length == pitch, so that the muscle actions hand
@@ -750,14 +779,14 @@ def _paper(theta, history, total, k, foot_force, length, p, pitch, exact):
     for b in range(nb):
         for i in range(n):
             for s in range(2):
-                action[b, 2 * i + s] = hip[b, i, s] / HIP_RANGE
-                action[b, 2 * n + 2 * i + s] = knee[b, i, s] / FOOT_RANGE
+                action[b, 2 * i + s] = hip[b, i, s] / scale[0]
+                action[b, 2 * n + 2 * i + s] = knee[b, i, s] / scale[1]
         for j in range(n - 1):
             for s in range(2):
                 if exact:
-                    action[b, 4 * n + 2 * j + s] = -(total[b, j, s] / window) / MUSCLE_RANGE
+                    action[b, 4 * n + 2 * j + s] = -(total[b, j, s] / window) / scale[2]
                 else:
-                    action[b, 4 * n + 2 * j + s] = (muscle[b, j, s] - pitch) / MUSCLE_RANGE
+                    action[b, 4 * n + 2 * j + s] = (muscle[b, j, s] - pitch) / scale[2]
     return action
 
 
@@ -772,6 +801,12 @@ class PaperController:
     ``env.reset(seed=s)`` and ``policy.reset(seed=s)``, stepping ``env.step(policy(obs))``
     reproduces ``centipede run`` with the same config and seed to the bit (exactly
     while rest_length equals the body's pitch, as by default; otherwise to rounding).
+    Its actions stay in [-1, 1] for alpha_leg, alpha_foot up to the env's hip and foot
+    scales (57.3 degrees by default; larger is an error) and beta up to the muscle scale
+    (2 by default: its contraction, a moving average of beta * tanh(gamma * N), stays
+    below beta); beyond, they may leave it (to 1.55 at beta 3.1 with long legs), are
+    applied as given and the run is still reproduced; action_scale={"muscle": 4} holds
+    the paper's whole beta range.
 
     Each world's state (leg phases, the moving average) restarts by itself when its
     observation's time is 0 again (a reset or an autoreset), with new phases from that
@@ -789,8 +824,9 @@ class PaperController:
             raise ConfigError(f"controller.{unknown[0]}", f"unknown setting; allowed: "
                               f"{', '.join(base)}")
         ctl = Controller(**{**base, **settings})
-        limit = math.degrees(min(HIP_RANGE, FOOT_RANGE))
-        for name in ("alpha_leg", "alpha_foot"):
+        self._scale = u._w.scale
+        for name, part in (("alpha_leg", "hip"), ("alpha_foot", "foot")):
+            limit = math.degrees(u.action_scale[part])
             if getattr(ctl, name) > limit:
                 raise ConfigError(f"controller.{name}", f"must be in [0, {limit:.4g}] "
                                   "degrees for its targets to fit the action space")
@@ -847,7 +883,7 @@ class PaperController:
         force = np.asarray(obs["foot_force"], dtype=np.float64).reshape(b, self.n, 2, 3)
         length = np.asarray(obs["muscle_length"], dtype=np.float64).reshape(b, self.n - 1, 2)
         action = _paper(s.theta, s.history, s.total, self._k, force, length, self._p,
-                        self._pitch, self._exact)
+                        self._pitch, self._exact, self._scale)
         self._k += 1
         return action if self.vector else action[0]
 
@@ -890,5 +926,5 @@ def register() -> None:
 register()
 
 __all__ = ["CentipedeEnv", "CentipedeVectorEnv", "PaperController", "ENV_IDS", "REWARDS",
-           "HIP_RANGE", "FOOT_RANGE", "MUSCLE_RANGE", "action_size", "split_action",
+           "ACTION_SCALE", "action_size", "split_action",
            "observation_space", "action_space", "register"]
