@@ -274,30 +274,60 @@ def _live_measures(rec, rows, out):
 
 
 @njit(cache=True)
-def _after(now, before, head0, up, climbing, dist, progress, rec, rows, t, unstable, info):
-    """After a step: each world's distance so far (SPEC's measure; the runner's own
-    formula replaces it at an episode's end), this step's progress (climbing: the
-    head's up-slope displacement; walking: its displacement along the heading, the head
-    segment's back-to-front axis at the step's start, horizontal) and the INFO rows
-    (time, distance, height gain: NaN once unstable, as centipede run reports None; the
-    measures). now, head0 (B, 3); before (B, 2, 3): the head's front and back points
-    before the step."""
-    for b in range(now.shape[0]):
-        d0, d1, d2 = now[b, 0] - head0[b, 0], now[b, 1] - head0[b, 1], now[b, 2] - head0[b, 2]
-        m0, m1, m2 = (now[b, 0] - before[b, 0, 0], now[b, 1] - before[b, 0, 1],
-                      now[b, 2] - before[b, 0, 2])
-        if climbing:
-            dist[b] = d0 * up[0] + d2 * up[2]
-            progress[b] = m0 * up[0] + m1 * up[1] + m2 * up[2]
-        else:
-            dist[b] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            h0, h1 = before[b, 0, 0] - before[b, 1, 0], before[b, 0, 1] - before[b, 1, 1]
-            norm = max(math.sqrt(h0 * h0 + h1 * h1), 1e-12)
-            progress[b] = (m0 * h0 + m1 * h1) / norm
+def _advance(k, live, steps, check_every, due, truncated):
+    """Count the control step of the worlds that took it (live); which are due a health
+    check (every check_every steps and at the last) and which reached the duration.
+    Returns how many are due."""
+    n = 0
+    for b in range(k.shape[0]):
+        due[b] = truncated[b] = False
+        if live[b]:
+            k[b] += 1
+            due[b] = k[b] % check_every == 0 or k[b] == steps
+            truncated[b] = k[b] >= steps
+            n += due[b]
+    return n
+
+
+@njit(cache=True)
+def _after(sd, head, before, head0, up, climbing, by_distance, ctrl_cost, action, live,
+           stopped, unstable, dist, rec, rows, t, reward, terminated, truncated, info):
+    """After a step, for the worlds that took it (live): the distance so far (SPEC's
+    measure; the runner's own formula replaces it at an episode's end), the reward
+    (by_distance: the distance's change; else the step's progress: climbing, the head's
+    up-slope displacement, walking, its displacement along the heading, the head
+    segment's back-to-front axis at the step's start, horizontal; minus ctrl_cost
+    |a|^2; 0 once unstable), terminated, and the INFO rows of every world (time,
+    distance, height gain: NaN once unstable, as centipede run reports None; the
+    measures). before (B, 2, 3): the head's front and back points before the step.
+    Returns how many worlds ended their episode (terminated or truncated)."""
+    ended = 0
+    for b in range(sd.shape[0]):
+        reward[b] = 0.0
+        terminated[b] = live[b] and stopped[b]
+        now0, now1, now2 = sd[b, head[0]], sd[b, head[1]], sd[b, head[2]]
+        d0, d1, d2 = now0 - head0[b, 0], now1 - head0[b, 1], now2 - head0[b, 2]
+        if live[b]:
+            prev = dist[b]
+            m0, m1, m2 = now0 - before[b, 0, 0], now1 - before[b, 0, 1], now2 - before[b, 0, 2]
+            if climbing:
+                dist[b] = d0 * up[0] + d2 * up[2]
+                progress = m0 * up[0] + m1 * up[1] + m2 * up[2]
+            else:
+                dist[b] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+                h0, h1 = before[b, 0, 0] - before[b, 1, 0], before[b, 0, 1] - before[b, 1, 1]
+                progress = (m0 * h0 + m1 * h1) / max(math.sqrt(h0 * h0 + h1 * h1), 1e-12)
+            r = dist[b] - prev if by_distance else progress
+            if ctrl_cost > 0.0:
+                for j in range(action.shape[1]):
+                    r -= ctrl_cost * action[b, j] * action[b, j]
+            reward[b] = 0.0 if unstable[b] else r
         info[0, b] = t[b]
         info[1, b] = math.nan if unstable[b] else dist[b]
         info[2, b] = math.nan if unstable[b] else d2
+        ended += terminated[b] or truncated[b]
     _live_measures(rec, rows, info)
+    return ended
 
 
 def _action_scale(given: Mapping[str, float] | None) -> dict[str, float]:
@@ -407,9 +437,10 @@ class _Worlds:
     # ---- one control step -----------------------------------------------------------
     def step(self, action: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray,
                                                                  np.ndarray, dict]:
-        """Apply actions (B, 6N-2) to worlds ``ids`` (the others are left as they are)
-        and advance them one control step. Returns (reward, terminated, truncated) for
-        every world (zeros/False outside ids) and the per-step info, (len(INFO), B)."""
+        """Apply actions (B, 6N-2) to worlds ``ids`` (indices or a boolean mask; the others
+        are left as they are) and advance them one control step. Returns (reward,
+        terminated, truncated) for every world (zeros/False outside ids) and the per-step
+        info, (len(INFO), B)."""
         b = self.b
         action = np.ascontiguousarray(action, dtype=np.float64).reshape(b, -1)
         if action.shape[1] != action_size(self.n):
@@ -417,49 +448,36 @@ class _Worlds:
                              f"(leg yaw and foot roll of {2 * self.n} legs, "
                              f"{2 * (self.n - 1)} muscles), got {action.shape[1]}")
         sd, rows = self.sd, self.k % self.rec.size
+        before = sd[:, self.head_pair]                   # head front and back, (B, 2, 3)
         _command(action, self.fold, self.cfg.body.pitch, self.scale, sd, self.ix, rows,
                  self.rec.buf, self.force, self.length, self.ctrl, self.geo)
-        before = sd[:, self.head_pair]                   # head front and back, (B, 2, 3)
-        reward = np.zeros(b)
-        terminated = np.zeros(b, dtype=bool)
-        truncated = np.zeros(b, dtype=bool)
-        if len(ids) == 0:
-            return reward, terminated, truncated, None
-        ids = np.asarray(ids)
-        with sim._quiet_mujoco():
-            failed = sim.physics_step(self.batch, None if len(ids) == b else ids, self.nsub)
-        self.k[ids] += 1
-        for i, why in failed:
-            self._stop(i, "unstable", why)
-        k = self.k[ids]
-        for i in ids[(k % self.check_every == 0) | (k == self.steps)]:
-            if not self.stopped[i]:
+        live = np.zeros(b, dtype=bool)
+        live[ids] = True                      # ids: an index array or a boolean mask
+        if live.any():
+            with sim._quiet_mujoco():
+                failed = sim.physics_step(self.batch, live, self.nsub)   # all: None
+            for i, why in failed:
+                self._stop(i, "unstable", why)
+        due, truncated = np.empty(b, dtype=bool), np.empty(b, dtype=bool)
+        if _advance(self.k, live, self.steps, self.check_every, due, truncated):
+            for i in np.flatnonzero(due & ~self.stopped):
                 bad = sim.health(self.batch, int(i), sd[i], self.qvel[i], self.lay,
                                  self.pole, int(self.k[i]) * self.dt)
                 if bad:
                     self._stop(i, *bad)
-        terminated[ids] = self.stopped[ids]
-        truncated[ids] = k >= self.steps
-
-        prev = self.dist.copy()
-        now = sd[:, self.head]
-        progress = np.empty(b)
+        reward, terminated = np.empty(b), np.empty(b, dtype=bool)
         info = np.empty((len(INFO), b))
-        _after(now, before, self.head0, self.up, self.climbing, self.dist, progress,
-               self.rec.buf, rows, self.k * self.dt, self.unstable, info)
-        ended = ids[terminated[ids] | truncated[ids]]
-        for i in ended:
+        ended = _after(sd, self.head, before, self.head0, self.up, self.climbing,
+                       self.reward_kind == "distance", self.ctrl_cost_weight, action, live,
+                       self.stopped, self.unstable, self.dist, self.rec.buf, rows,
+                       self.k * self.dt, reward, terminated, truncated, info)
+        for i in np.flatnonzero(terminated | truncated) if ended else ():
             # at an episode's end, SPEC's distance exactly as the runner computes it
-            self.dist[i], _ = measures.displacement(self.head0[i], now[i],
+            self.dist[i], _ = measures.displacement(self.head0[i], sd[i, self.head],
                                                     climbing=self.climbing,
                                                     incline_deg=self.cfg.scenario.incline)
             if not self.unstable[i]:
                 info[1, i] = self.dist[i]
-        gain = self.dist - prev if self.reward_kind == "distance" else progress
-        reward[ids] = gain[ids]
-        if self.ctrl_cost_weight:
-            reward[ids] -= self.ctrl_cost_weight * np.sum(action[ids] ** 2, axis=1)
-        reward[self.unstable] = 0.0                 # its state is not to be trusted
         return reward, terminated, truncated, info
 
     def _stop(self, i: int, status: str, reason: str) -> None:
@@ -685,6 +703,7 @@ class CentipedeVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self._done = np.zeros(num_envs, dtype=bool)
+        self._any_done = False
         self._renderers: dict[int, Any] = {}
         self._seeded = False
 
@@ -700,6 +719,7 @@ class CentipedeVectorEnv(VectorEnv):
         self._seeded = True
         self._w.reset()
         self._done[:] = False
+        self._any_done = False
         b = self.num_envs
         infos = {"time": np.zeros(b), "distance": np.zeros(b), "height_gain": np.zeros(b),
                  "status": np.array(self._w.status, dtype=object)}
@@ -707,11 +727,8 @@ class CentipedeVectorEnv(VectorEnv):
 
     def step(self, actions):
         w, b = self._w, self.num_envs
-        again = np.flatnonzero(self._done)
-        live = np.flatnonzero(~self._done)
-        reward, term, trunc, m = w.step(actions, live)
-        if m is None:
-            m = np.empty((len(INFO), b))
+        again = np.flatnonzero(self._done) if self._any_done else ()
+        reward, term, trunc, m = w.step(actions, ~self._done)
         if len(again):
             w.reset(again)
             m[:, again] = np.nan
@@ -721,7 +738,8 @@ class CentipedeVectorEnv(VectorEnv):
         infos = _masked(infos, b)
         ended = term | trunc
         self._done = ended
-        if ended.any():
+        self._any_done = bool(ended.any())
+        if self._any_done:
             reason = np.full(b, None, dtype=object)
             summ = np.full(b, None, dtype=object)
             for i in np.flatnonzero(ended):
@@ -752,9 +770,8 @@ class CentipedeVectorEnv(VectorEnv):
 def _masked(infos: dict, b: int) -> dict:
     """Gymnasium's vector info layout: every key with its "_key" mask (all worlds)."""
     masks = np.ones((len(infos), b), dtype=bool)
-    out = {}
-    for (k, v), mask in zip(infos.items(), masks):
-        out[k], out[f"_{k}"] = v, mask
+    out = dict(infos)
+    out.update(zip(["_" + k for k in infos], masks))
     return out
 
 
