@@ -6,7 +6,8 @@ classification included) and once by a bare ``mj_step`` loop that replays the ve
 controls the runner applied, so both follow the same trajectory and meet the same
 contacts (``replay_head_drift`` checks it). Throughput is measured twice: ``batch``
 evaluations as one ``mujoco.batch`` on 1 and 2 threads, and as 1 and 2 worker processes
-(how ``centipede sweep`` scales out).
+(how ``centipede sweep`` scales out). ``--gym`` instead times the Gymnasium vector env
+(``centipede.gym``) under the paper's controller against ``run_batch`` for the same runs.
 """
 
 from __future__ import annotations
