@@ -323,3 +323,15 @@ def test_bench_gym_plumbing():
     r = bench.gym_throughput(resolve(duration=0.5), batch=2, repeat=1)
     assert r["distances_equal"] is True
     assert r["vector_env_ratio"] > 0 and r["vector_env_ratio_cpu"] > 0
+
+
+def test_bench_gym_cli_json():
+    import json
+    p = subprocess.run([sys.executable, "-m", "centipede", "bench", "--gym", "--json",
+                        "--repeat", "1", "--duration", "0.2"], capture_output=True,
+                       text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    for name in ("walk", "climb"):
+        assert out[name]["distances_equal"] is True
+        assert out[name]["batch_size"] == 8 and out[name]["vector_env_ratio"] > 0
