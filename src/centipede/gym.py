@@ -65,7 +65,7 @@ REWARDS = {
                 "back-to-front axis, horizontal) this step; climb: up-slope displacement",
     "distance": "this step's change of SPEC's distance measure (walk: the head's "
                 "Euclidean displacement from the start; climb: up-slope), so the return "
-                "of an episode is its distance",
+                "of an episode is its distance (to rounding)",
 }
 _CONTROLLER_KEYS = ("variant", "beta")          # flat keywords that belong to the policy
 
