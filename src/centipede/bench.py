@@ -133,7 +133,8 @@ def gym_throughput(cfg: RunConfig, *, batch: int = 8, repeat: int = 3) -> dict:
     """The Gymnasium vector env (``centipede.gym``, ``batch`` worlds in one mujoco.batch)
     driven by its PaperController against ``run_batch`` for the same ``batch`` runs
     (seeds 0..batch-1), alternated ``repeat`` times: the best evaluations per second of
-    each, their ratio, and whether the env's distances equal the runner's to the bit."""
+    each, the median of the per-pair ratios (wall and CPU time), and whether the env's
+    distances equal the runner's to the bit."""
     from . import gym as cgym
     cfgs = [cfg.replace(sim={"seed": s}) for s in range(batch)]
 
@@ -154,23 +155,31 @@ def gym_throughput(cfg: RunConfig, *, batch: int = 8, repeat: int = 3) -> dict:
     short = cfg.replace(sim={"duration": 0.2})           # compile and cache first
     sim.run_batch([short] * batch, record="tail")
     episodes(short)
-    # alternated; the best of each. CPU seconds as well as wall seconds: both run on one
-    # thread, and on a shared machine the CPU time is what load does not inflate
+    # alternated, so that each pair sees the same machine load; the ratios are the
+    # medians of the per-pair ratios, the rates the best of each. CPU seconds as well as
+    # wall seconds: both run on one thread, and on a shared machine CPU time is what
+    # other jobs inflate least
     best = {"runner": [0.0, 0.0], "env": [0.0, 0.0]}
+    pairs = []
     for _ in range(repeat):
+        rates = {}
         for name in ("runner", "env"):
             w0, c0 = time.perf_counter(), time.process_time()
             if name == "runner":
                 res = sim.run_batch(cfgs, record="tail")
             else:
                 dist = episodes(cfg)
-            rates = (batch / (time.perf_counter() - w0), batch / (time.process_time() - c0))
-            best[name] = [max(a, r) for a, r in zip(best[name], rates)]
+            rates[name] = (batch / (time.perf_counter() - w0),
+                           batch / (time.process_time() - c0))
+            best[name] = [max(a, r) for a, r in zip(best[name], rates[name])]
+        pairs.append([e / r for e, r in zip(rates["env"], rates["runner"])])
     ref = np.array([np.nan if r.summary["distance"] is None else r.summary["distance"]
                     for r in res])
-    (rw, rc), (ew, ec) = best["runner"], best["env"]
-    return {"batch_size": batch, "run_batch_evals_per_s": rw, "vector_env_evals_per_s": ew,
-            "vector_env_ratio": ew / rw, "vector_env_ratio_cpu": ec / rc,
+    return {"batch_size": batch, "run_batch_evals_per_s": best["runner"][0],
+            "vector_env_evals_per_s": best["env"][0],
+            "vector_env_ratio": statistics.median(p[0] for p in pairs),
+            "vector_env_ratio_cpu": statistics.median(p[1] for p in pairs),
+            "vector_env_ratio_pairs": [p[0] for p in pairs],
             "distances_equal": bool(np.array_equal(dist, ref, equal_nan=True))}
 
 

@@ -325,8 +325,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="instead: real-time factor against segments (6-48) and leg length")
     b.add_argument("--gym", action="store_true",
                    help="instead: the Gymnasium vector env of 8 worlds driven by the paper's "
-                        "controller against run_batch for the same 8 runs (throughput ratio; "
-                        "needs centipede[gym])")
+                        "controller against run_batch for the same 8 runs: throughput ratio, "
+                        "the median of --repeat alternated pairs (needs centipede[gym])")
     b.set_defaults(func=cmd_bench)
 
     from .sweep.cli import register as register_sweeps   # sweep, sweep-status, export, ...
