@@ -6,7 +6,8 @@ classification included) and once by a bare ``mj_step`` loop that replays the ve
 controls the runner applied, so both follow the same trajectory and meet the same
 contacts (``replay_head_drift`` checks it). Throughput is measured twice: ``batch``
 evaluations as one ``mujoco.batch`` on 1 and 2 threads, and as 1 and 2 worker processes
-(how ``centipede sweep`` scales out).
+(how ``centipede sweep`` scales out). ``--gym`` instead times the Gymnasium vector env
+(``centipede.gym``) under the paper's controller against ``run_batch`` for the same runs.
 """
 
 from __future__ import annotations
@@ -123,6 +124,69 @@ def bench(*, repeat: int = 3, duration: float = 100.0, batch: int = 8) -> dict:
     for name, flat in SCENARIOS.items():
         out[name] = bench_scenario(resolve(duration=duration, **flat), repeat=repeat,
                                    batch=batch)
+    out["cpu_count"] = os.cpu_count()
+    out["mujoco"] = mujoco.__version__
+    return out
+
+
+def gym_throughput(cfg: RunConfig, *, batch: int = 8, repeat: int = 3) -> dict:
+    """The Gymnasium vector env (``centipede.gym``, ``batch`` worlds in one mujoco.batch)
+    driven by its PaperController against ``run_batch`` for the same ``batch`` runs
+    (seeds 0..batch-1), alternated ``repeat`` times: the best evaluations per second of
+    each, the median of the per-pair ratios (wall and CPU time), and whether the env's
+    distances equal the runner's to the bit."""
+    from . import gym as cgym
+    cfgs = [cfg.replace(sim={"seed": s}) for s in range(batch)]
+
+    def episodes(c: RunConfig) -> np.ndarray:
+        env = cgym.CentipedeVectorEnv(batch, config=c)
+        obs, _ = env.reset(seed=0)
+        policy = cgym.PaperController(env)
+        policy.reset(seed=0)
+        done, dist = np.zeros(batch, dtype=bool), np.full(batch, np.nan)
+        while not done.all():
+            obs, _, term, trunc, info = env.step(policy(obs))
+            end = (term | trunc) & ~done
+            dist[end] = info["distance"][end]
+            done |= end
+        env.close()
+        return dist
+
+    short = cfg.replace(sim={"duration": 0.2})           # compile and cache first
+    sim.run_batch([short] * batch, record="tail")
+    episodes(short)
+    # alternated, so that each pair sees the same machine load; the ratios are the
+    # medians of the per-pair ratios, the rates the best of each. CPU seconds as well as
+    # wall seconds: both run on one thread, and on a shared machine CPU time is what
+    # other jobs inflate least
+    best = {"runner": [0.0, 0.0], "env": [0.0, 0.0]}
+    pairs = []
+    for _ in range(repeat):
+        rates = {}
+        for name in ("runner", "env"):
+            w0, c0 = time.perf_counter(), time.process_time()
+            if name == "runner":
+                res = sim.run_batch(cfgs, record="tail")
+            else:
+                dist = episodes(cfg)
+            rates[name] = (batch / (time.perf_counter() - w0),
+                           batch / (time.process_time() - c0))
+            best[name] = [max(a, r) for a, r in zip(best[name], rates[name])]
+        pairs.append([e / r for e, r in zip(rates["env"], rates["runner"])])
+    ref = np.array([np.nan if r.summary["distance"] is None else r.summary["distance"]
+                    for r in res])
+    return {"batch_size": batch, "run_batch_evals_per_s": best["runner"][0],
+            "vector_env_evals_per_s": best["env"][0],
+            "vector_env_ratio": statistics.median(p[0] for p in pairs),
+            "vector_env_ratio_cpu": statistics.median(p[1] for p in pairs),
+            "vector_env_ratio_pairs": [p[0] for p in pairs],
+            "distances_equal": bool(np.array_equal(dist, ref, equal_nan=True))}
+
+
+def gym_bench(*, repeat: int = 3, duration: float = 100.0, batch: int = 8) -> dict:
+    """gym_throughput for both bench scenarios."""
+    out = {name: gym_throughput(resolve(duration=duration, **flat), batch=batch,
+                                repeat=repeat) for name, flat in SCENARIOS.items()}
     out["cpu_count"] = os.cpu_count()
     out["mujoco"] = mujoco.__version__
     return out

@@ -218,6 +218,8 @@ def cmd_export_mjcf(args) -> int:
 
 
 def cmd_bench(args) -> int:
+    if args.scaling and args.gym:
+        raise UsageError("--gym: cannot be combined with --scaling; choose one")
     if args.scaling and args.repeat is not None:
         raise UsageError("--repeat: has no meaning with --scaling (each body is timed "
                          "once); leave it out")
@@ -237,8 +239,24 @@ def cmd_bench(args) -> int:
                 print(f"segments {r['segments']:3d}  leg {r['leg_length']:5.2f}  nv {r['nv']:4d}  "
                       f"{r['us_per_control_step']:7.1f} us/step  {r['realtime_factor']:7.1f}x")
         return 0
-    result = bench.bench(repeat=args.repeat,
-                         duration=100.0 if args.duration is None else args.duration)
+    duration = 100.0 if args.duration is None else args.duration
+    if args.gym:
+        try:
+            result = bench.gym_bench(repeat=args.repeat, duration=duration)
+        except ImportError as exc:
+            raise UsageError(f"--gym: {exc}") from None
+        if args.json:
+            print(json.dumps(result))
+        else:
+            for name in bench.SCENARIOS:
+                r = result[name]
+                print(f"{name:<6s} {r['batch_size']} worlds: run_batch "
+                      f"{r['run_batch_evals_per_s']:.2f} evals/s, vector env "
+                      f"{r['vector_env_evals_per_s']:.2f} evals/s, ratio "
+                      f"{r['vector_env_ratio']:.3f} (CPU time {r['vector_env_ratio_cpu']:.3f}),"
+                      f" distances equal: {r['distances_equal']}")
+        return 0
+    result = bench.bench(repeat=args.repeat, duration=duration)
     print(json.dumps(result, indent=None if args.json else 2) if args.json
           else bench.format_table(result))
     return 0
@@ -360,6 +378,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "with --scaling 20)")
     b.add_argument("--scaling", action="store_true",
                    help="instead: real-time factor against segments (6-48) and leg length")
+    b.add_argument("--gym", action="store_true",
+                   help="instead: the Gymnasium vector env of 8 worlds driven by the paper's "
+                        "controller against run_batch for the same 8 runs: throughput ratio, "
+                        "the median of --repeat alternated pairs (needs centipede[gym])")
     b.set_defaults(func=cmd_bench)
 
     from .sweep.cli import register as register_sweeps   # sweep, sweep-status, export, ...
