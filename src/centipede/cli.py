@@ -11,7 +11,8 @@ import json
 import sys
 from pathlib import Path
 
-from .config import VARIANTS, ConfigError, load_toml, resolve
+from .config import VARIANTS, load_toml, resolve
+from .errors import ConfigError, UsageError
 
 EXIT_USAGE = 2
 
@@ -21,10 +22,6 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str):  # noqa: D401 - argparse API
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
-
-
-class UsageError(Exception):
-    """A problem with the command line that is not a config field."""
 
 
 def _leg_length(text: str):

@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 
 from ..config import VARIANTS
+from ..errors import UsageError
 from .experiments import EXPERIMENTS, GRIDS, MAX_TRIALS
 
 FORMATS = ("csv", "parquet", "netcdf")
@@ -21,7 +22,6 @@ SUFFIX = {"csv": ".csv", "parquet": ".parquet", "netcdf": ".nc"}
 
 
 def _usage(message: str) -> Exception:
-    from ..cli import UsageError
     return UsageError(message)
 
 
