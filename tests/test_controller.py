@@ -74,7 +74,7 @@ def test_moving_average_over_window():
     d = 2.0 * math.tanh(0.005 * 200.0)
     theta = st.theta
     for k in range(w):
-        theta, muscle, _, _ = ctl.step(theta, st.history, st.total, k, force, length, p)
+        theta, muscle, _, _ = ctl.step(theta, st.history, st.total, st.held, k, force, length, p)
         if k == w // 2 - 1:
             np.testing.assert_allclose(muscle, 1.0 - d / 2, rtol=1e-12)
     np.testing.assert_allclose(muscle, 1.0 - d, rtol=1e-12)
@@ -106,8 +106,8 @@ def test_phase_wraps_and_compiled_equals_python():
         args.append(st)
     force = rng.uniform(0, 300, (1, n, 2))
     length = rng.uniform(0.6, 1.2, (1, n - 1, 2))
-    a = ctl.step(args[0].theta, args[0].history, args[0].total, 0, force, length, p)
-    b = ctl.step.py_func(args[1].theta, args[1].history, args[1].total, 0, force, length, p)
+    a = ctl.step(args[0].theta, args[0].history, args[0].total, args[0].held, 0, force, length, p)
+    b = ctl.step.py_func(args[1].theta, args[1].history, args[1].total, args[1].held, 0, force, length, p)
     for x, y in zip(a, b):
         np.testing.assert_allclose(x, y, rtol=0, atol=1e-12)
     assert np.all((a[0] >= 0) & (a[0] < 2 * math.pi))
@@ -119,3 +119,17 @@ def test_initial_phases_uniform_and_seeded():
     c = ctl.initial_state([8], 12, 20).theta
     assert np.array_equal(a, b) and not np.array_equal(a, c)
     assert a.min() >= 0 and a.max() < 2 * math.pi
+
+
+@pytest.mark.parametrize("hold", [False, True])
+def test_foot_force_held_after_lift_off_only_when_asked(hold):
+    """hold_force keeps a foot's last nonzero N through its swing; otherwise N drops."""
+    cfg = resolve().replace(controller={"hold_force": hold})
+    p = ctl.params([cfg])
+    held = np.zeros((1, 2, 2))
+    first = ctl.held_force(np.array([[[50.0, 0.0], [30.0, 20.0]]]), held, p)
+    np.testing.assert_array_equal(first, [[[50.0, 0.0], [30.0, 20.0]]])
+    lifted = ctl.held_force(np.array([[[0.0, 0.0], [0.0, 25.0]]]), held, p)
+    want = [[[50.0, 0.0], [30.0, 25.0]]] if hold else [[[0.0, 0.0], [0.0, 25.0]]]
+    np.testing.assert_array_equal(lifted, want)
+    np.testing.assert_array_equal(held, [[[50.0, 0.0], [30.0, 25.0]]])

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, Mapping
 
+from .errors import ConfigError
 from .names import TRUNK_JOINTS
 
 VARIANTS = ("A", "C", "A+C")
@@ -24,14 +25,11 @@ SCENARIOS = ("walk", "climb")
 INTEGRATORS = ("discrete", "implicitfast", "implicit", "euler")
 SOLVERS = ("Newton", "CG", "PGS")
 CONES = ("elliptic", "pyramidal")
-
-
-class ConfigError(ValueError):
-    """A configuration value is out of range or malformed; ``field`` names it (dotted)."""
-
-    def __init__(self, field_name: str, message: str):
-        self.field = field_name
-        super().__init__(f"{field_name}: {message}")
+BODY_MODELS = ("rigid", "segments")
+# version of the physics code that builds and steps each body model: part of a run's key
+# (RunConfig.key) for every model but "rigid" (whose stored runs predate it), so runs of
+# different bodies or code never mix in one store; bump it when a model's physics changes
+MODEL_VERSIONS = {"segments": 1}
 
 
 def _num(name: str, value: Any, lo: float | None = None, hi: float | None = None, *,
@@ -100,6 +98,13 @@ class Body:
     point_radius: radius of every mass-point sphere; 0.02-1.
     foot_knee ... body_active: SPEC §2's five connection categories.
     foot_friction: Coulomb friction foot <-> ground/pole; trunk_friction: trunk <-> ground.
+    model: how the connections become MJCF (docs/body-models.md): "rigid" (one rigid
+        body per segment on an axial slide and hinges, legs two servoed hinges) or
+        "segments" (rigid octahedra joined in all six directions, every knee and foot a
+        six-way compliant child).
+    category4: reading of the original's back/belly links between segments: "paper"
+        (the paper's table: body_passive) or "code" (its code: the active group's
+        values, without a moving target; the ring inside a segment is body_passive).
     """
 
     segments: int = 12
@@ -122,6 +127,8 @@ class Body:
         linear_k=1500, linear_d=20, rot_k=6000, rot_d=30))
     foot_friction: float = 5.0
     trunk_friction: float = 0.7
+    model: str = "rigid"
+    category4: str = "paper"
 
     def __post_init__(self):
         n = _num("body.segments", self.segments, 3, 64, integer=True)
@@ -144,6 +151,8 @@ class Body:
             getattr(self, name).validate(f"body.{name}")
         _set(self, "foot_friction", _num("body.foot_friction", self.foot_friction, 0, 100))
         _set(self, "trunk_friction", _num("body.trunk_friction", self.trunk_friction, 0, 100))
+        _choice("body.model", self.model, BODY_MODELS)
+        _choice("body.category4", self.category4, ("paper", "code"))
 
     @property
     def leg_lengths(self) -> tuple[float, ...]:
@@ -168,6 +177,9 @@ class Controller:
         detector gains (1/s); the variant zeroes the one it does not use.
     c: phase offset of the contraction term (in units of pi).
     alpha_leg, alpha_foot: leg-yaw and foot-roll amplitudes (degrees).
+    hold_force: false (the paper's text): a foot's N is its contact force, 0 once it
+        lifts off; true (the original's code): the controller keeps each foot's last
+        nonzero N until its next contact (the recorded foot force stays the true one).
     """
 
     variant: str = "A+C"
@@ -181,8 +193,12 @@ class Controller:
     c: float = 0.5
     alpha_leg: float = 20.0
     alpha_foot: float = 20.0
+    hold_force: bool = False
 
     def __post_init__(self):
+        if not isinstance(self.hold_force, bool):
+            raise ConfigError("controller.hold_force", f"must be true or false, got "
+                              f"{self.hold_force!r}")
         _choice("controller.variant", self.variant, VARIANTS)
         _set(self, "beta", _num("controller.beta", self.beta, 0, 10))
         _set(self, "gamma", _num("controller.gamma", self.gamma, 0, 10))
@@ -393,6 +409,8 @@ class RunConfig:
             for name in names:
                 if d[sec][name] == getattr(defaults, name):
                     del d[sec][name]
+        if self.body.model in MODEL_VERSIONS:
+            d["model_version"] = MODEL_VERSIONS[self.body.model]
         blob = json.dumps(d, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(blob.encode()).hexdigest()[:32]
 
@@ -405,7 +423,9 @@ _SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim"
              "physics": Physics}
 # fields added after stores of results were written, by section (see RunConfig.key);
 # a field added later whose default keeps the old behaviour goes here
-ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio")}
+ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio"),
+               "body": ("model", "category4"),
+               "controller": ("hold_force",)}
 
 
 def _merge(base: dict, over: Mapping) -> dict:

@@ -28,8 +28,8 @@ TWO_PI = 2.0 * math.pi
 LEFT, RIGHT = 0, 1
 
 (P_BETA, P_GAMMA, P_REST, P_OMEGA, P_SIGMA_A, P_SIGMA_T, P_C, P_ALPHA_LEG, P_ALPHA_FOOT,
- P_FOLD, P_DT) = range(11)
-NPARAM = 11
+ P_FOLD, P_DT, P_HOLD) = range(12)
+NPARAM = 12
 
 
 def params(cfgs: Sequence[RunConfig]) -> np.ndarray:
@@ -41,7 +41,7 @@ def params(cfgs: Sequence[RunConfig]) -> np.ndarray:
         out[b] = (ctl.beta, ctl.gamma, ctl.rest_length, ctl.omega, sa, st, ctl.c,
                   math.radians(ctl.alpha_leg), math.radians(ctl.alpha_foot),
                   math.radians(cfg.scenario.fold) if cfg.scenario.climbing else 0.0,
-                  cfg.sim.control_dt)
+                  cfg.sim.control_dt, 1.0 if ctl.hold_force else 0.0)
     return out
 
 
@@ -114,16 +114,32 @@ def leg_targets(theta: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarra
 
 
 @njit(cache=True)
-def step(theta: np.ndarray, history: np.ndarray, total: np.ndarray, k: int,
-         force: np.ndarray, length: np.ndarray, p: np.ndarray):
+def held_force(force: np.ndarray, held: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The foot force N the controller sees, (B, N, 2): the contact force itself, or with
+    hold_force (P_HOLD) the last nonzero one while the foot is off the ground. ``held``
+    (B, N, 2) keeps each foot's last nonzero force and is updated in place."""
+    out = force.copy()
+    for b in range(force.shape[0]):
+        for i in range(force.shape[1]):
+            for s in range(2):
+                if force[b, i, s] > 0.0:
+                    held[b, i, s] = force[b, i, s]
+                elif p[b, P_HOLD] > 0.0:
+                    out[b, i, s] = held[b, i, s]
+    return out
+
+
+@njit(cache=True)
+def step(theta: np.ndarray, history: np.ndarray, total: np.ndarray, held: np.ndarray,
+         k: int, force: np.ndarray, length: np.ndarray, p: np.ndarray):
     """One control step k: returns (new theta, muscle target lengths (B, N-1, 2), hip and
-    knee targets (B, N, 2)).
+    knee targets (B, N, 2)). ``held``: see held_force.
 
     history (W, B, N-1, 2) holds the last W body drives and total their sum; both are
     updated in place (the moving average of SPEC §4, zero before the first W steps).
     Commands use the current phases; the phases then take one Euler step of dt and wrap
     to [0, 2pi)."""
-    drive = body_drive(force, p)
+    drive = body_drive(held_force(force, held, p), p)
     window = history.shape[0]
     slot = k % window
     muscle = np.empty_like(drive)
@@ -148,11 +164,13 @@ def step(theta: np.ndarray, history: np.ndarray, total: np.ndarray, k: int,
 @dataclass
 class State:
     """theta: (B, N, 2) leg phases in [0, 2pi); history: (W, B, N-1, 2) the last W body
-    drives; total: (B, N-1, 2) their sum. The step index is the caller's loop counter."""
+    drives; total: (B, N-1, 2) their sum; held: (B, N, 2) each foot's last nonzero
+    contact force. The step index is the caller's loop counter."""
 
     theta: np.ndarray
     history: np.ndarray
     total: np.ndarray
+    held: np.ndarray
 
 
 def initial_state(seeds: Sequence[int], segments: int, window: int) -> State:
@@ -162,4 +180,4 @@ def initial_state(seeds: Sequence[int], segments: int, window: int) -> State:
                       for s in seeds])
     b = len(seeds)
     return State(theta=theta, history=np.zeros((window, b, segments - 1, 2)),
-                 total=np.zeros((b, segments - 1, 2)))
+                 total=np.zeros((b, segments - 1, 2)), held=np.zeros((b, segments, 2)))

@@ -56,3 +56,17 @@ def foot(i: int, side: str) -> str:
 def point_sensor(i: int, where: str) -> str:
     """Position sensor of a segment point site."""
     return f"seg{i:02d}_{where}_pos"
+
+
+SHEAR_JOINTS = ("sway", "heave")
+"""The segments model's extra inter-segment slides: lateral (y) and vertical (z)."""
+
+LEG_DOFS = ("sx", "sy", "sz", "rx", "ry", "rz")
+"""Six-way leg connections (segments model): slides and rotations about the segment
+frame's x, y, z. The hip's rz is its yaw joint hip(); the knee's rx is its roll knee()."""
+
+
+def leg_dof(part: str, kind: str) -> str:
+    """A passive direction of a six-way leg connection: part is hip(i, side) or
+    knee(i, side), kind one of LEG_DOFS."""
+    return f"{part}_{kind}"

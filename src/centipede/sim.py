@@ -122,7 +122,7 @@ def pack_indices(lay: model.Layout) -> np.ndarray:
 
 
 @njit(cache=True)
-def _tick(k, row, sd, ctrl, theta, history, total, p, geo, ix, rec):
+def _tick(k, row, sd, ctrl, theta, history, total, held, p, geo, ix, rec):
     """Sensors -> controller -> actuators for every simulation, and the recorder row
     (skipped when row < 0). geo: (B, 2) segment pitch and trunk width; ix: the packed
     indices (pack_indices); rec: the recorder's buffer."""
@@ -138,7 +138,8 @@ def _tick(k, row, sd, ctrl, theta, history, total, p, geo, ix, rec):
         for j in range(n - 1):
             for s in range(2):
                 length[b, j, s] = sd[b, ix[j, IX_LEN + s]]
-    new, muscle, hip, knee = controller.step(theta, history, total, k, force, length, p)
+    new, muscle, hip, knee = controller.step(theta, history, total, held, k, force, length,
+                                            p)
     for b in range(nb):
         pitch, width = geo[b, 0], geo[b, 1]
         for j in range(n - 1):
@@ -288,8 +289,8 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
                 frames["foot_force"].append(
                     np.linalg.norm(sensordata[:, lay.foot_force], axis=-1))
         row = k % rec.size               # a ring: the last rows before any stop are kept
-        _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, p, geo,
-              ix, rec.buf)
+        _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, state.held,
+              p, geo, ix, rec.buf)
         if extras and controls is not None:
             controls[k] = ctrl
         try:

@@ -448,7 +448,7 @@ class Live:
         import mujoco
         s = self._state
         self._tick(self.k, -1, self.data.sensordata[None], self.data.ctrl[None], s.theta,
-                   s.history, s.total, self._p, self._geo, self._ix, self._rec)
+                   s.history, s.total, s.held, self._p, self._geo, self._ix, self._rec)
         mujoco.mj_step(self.model, self.data, nstep=self.cfg.substeps)
         self.k += 1
 

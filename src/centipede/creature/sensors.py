@@ -1,0 +1,26 @@
+"""Sensors read by the controller and the recorder: each foot's contact force, each
+muscle's length, each segment's front and back point."""
+
+from __future__ import annotations
+
+import mujoco
+
+from .. import names
+
+
+def build(spec: mujoco.MjSpec, cfg) -> None:
+    n = cfg.body.segments
+    for i in range(n):
+        for side in names.SIDES:
+            spec.add_sensor(name=names.foot(i, side), type=mujoco.mjtSensor.mjSENS_CONTACT,
+                            objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=names.foot(i, side),
+                            intprm=(2, 3, 1))  # data=force, reduce=netforce, num=1
+    for k in range(n - 1):
+        for side in names.SIDES:
+            spec.add_sensor(name=names.muscle(k, side), type=mujoco.mjtSensor.mjSENS_TENDONPOS,
+                            objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=names.muscle(k, side))
+    for i in range(n):
+        for where in ("front", "back"):
+            spec.add_sensor(name=names.point_sensor(i, where),
+                            type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
+                            objtype=mujoco.mjtObj.mjOBJ_SITE, objname=names.point(i, where))
