@@ -102,7 +102,8 @@ def test_quick_sweep_status_export_figure(tmp_path):
     assert "32 runs, 32 finished" in p.stdout
     s = cli("sweep-status", "--store", str(db), "--json")
     assert s.returncode == 0, s.stderr
-    assert json.loads(s.stdout) == {"total": 32, "done": 32, "failed": 0, "unstable": 0}
+    assert json.loads(s.stdout) == {"total": 32, "done": 32, "failed": 0, "unstable": 0,
+                                    "stale": 0}
 
     before = _rows(db)
     again = cli(*args)                                           # resume: nothing to do
@@ -169,7 +170,8 @@ def test_unstable_runs_are_stored_as_such(tmp_path):
             "--store", str(db), "--quiet", cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     s = cli("sweep-status", "--store", str(db), "--json")
-    assert json.loads(s.stdout) == {"total": 3, "done": 3, "failed": 0, "unstable": 3}
+    assert json.loads(s.stdout) == {"total": 3, "done": 3, "failed": 0, "unstable": 3,
+                                    "stale": 0}
     rows = _rows(db)
     assert all(r["summary"]["reason"] and r["pattern"] is None for r in rows.values())
     assert all(r["attempts"] == 1 for r in rows.values())        # not retried
@@ -426,3 +428,23 @@ def test_classify_patterns_named_in_figures():
     from centipede.sweep import figures
     assert set(figures.LABELS) == set(classify.PATTERNS)
     assert len(figures.PATTERN_COLOURS) == len(classify.PATTERNS)
+
+
+def test_a_store_of_another_body_model_version_says_it_is_stale(tmp_path, monkeypatch):
+    """Runs keep their key; when a body model's physics version moves on, the store's
+    runs of that model no longer match their configs' keys and sweep-status says so."""
+    from centipede import config
+    toml = tmp_path / "segments.toml"
+    toml.write_text('[body]\nmodel = "segments"\n')
+    db = tmp_path / "s.db"
+    p = cli("sweep", "mixed", "--config", str(toml), "--duration", "0.5", "--workers", "1",
+            "--store", str(db), "--quiet", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    with Store(db, create=False) as st:
+        assert st.stale("mixed") == 0
+        monkeypatch.setitem(config.MODEL_VERSIONS, "segments",
+                            config.MODEL_VERSIONS["segments"] + 1)
+        assert st.stale("mixed") == 3
+    monkeypatch.undo()
+    s = cli("sweep-status", "--store", str(db))
+    assert s.returncode == 0 and "stale" not in s.stdout

@@ -145,10 +145,10 @@ def cmd_status(args) -> int:
             names = [args.experiment] if args.experiment else st.experiments()
             if not names:
                 raise _usage(f"--store: {args.store} holds no sweep")
-            per = {n: (st.spec(n), st.counts(n)) for n in names}
+            per = {n: (st.spec(n), st.counts(n) | {"stale": st.stale(n)}) for n in names}
     except StoreError as exc:
         raise _usage(f"--store: {exc}") from None
-    keys = ("total", "done", "failed", "unstable")
+    keys = ("total", "done", "failed", "unstable", "stale")
     total = {k: sum(c[k] for _, c in per.values()) for k in keys}
     if args.json:
         print(json.dumps(total))
@@ -157,6 +157,9 @@ def cmd_status(args) -> int:
         print(f"{n} ({spec.grid}, {spec.duration:g} s): {c['done']}/{c['total']} finished "
               f"({c['unstable']} unstable, {c['fell']} fell), {c['failed']} failed, "
               f"{c['pending']} pending")
+        if c["stale"]:
+            print(f"  stale: {c['stale']} of these runs were computed by another version of "
+                  f"the body model or physics code; `centipede sweep` recomputes them")
     return 0
 
 

@@ -227,6 +227,21 @@ class Store:
                 out[k] = json.loads(c)
         return out
 
+    def stale(self, experiment: str) -> int:
+        """How many of the grid's runs were computed by other code: their stored key is
+        not the key their stored config has now (a body model's physics version changed,
+        or the config no longer loads)."""
+        from ..config import ConfigError, from_dict
+        n = 0
+        for key, blob in self.db.execute(
+                "SELECT r.key, r.config FROM members m JOIN runs r ON r.key = m.key "
+                "WHERE m.experiment=?", (experiment,)):
+            try:
+                n += from_dict(json.loads(blob)).key() != key
+            except (ConfigError, TypeError, ValueError):
+                n += 1
+        return n
+
     def rows(self, experiment: str | None = None) -> list[dict]:
         """Every member run of the grid(s) as a dict (summary parsed, series left out)."""
         where, args = ("WHERE m.experiment=?", (experiment,)) if experiment else ("", ())
