@@ -8,8 +8,9 @@ from centipede import bench, resolve
 
 
 def test_bare_replay_follows_the_same_trajectory():
-    for flat in bench.SCENARIOS.values():
-        r = bench.bench_scenario(resolve(duration=2.0, **flat), repeat=1, batch=2)
+    for flat, body in [(f, m) for f in bench.SCENARIOS.values() for m in ("rigid", "segments")]:
+        r = bench.bench_scenario(resolve({"body": {"model": body}}, duration=2.0, **flat),
+                                 repeat=1, batch=2)
         assert r["replay_head_drift"] == 0.0
         assert r["overhead_ratio"] > 0 and r["realtime_factor"] > 0
         assert set(r["throughput_evals_per_s"]) == {"1", "2"}
@@ -26,3 +27,8 @@ def test_bench_json_keys():
                     "realtime_factor", "physics_dt", "throughput_evals_per_s",
                     "speedup_2_workers"):
             assert key in out[name], (name, key)
+    assert set(out["models"]) == {"rigid", "segments"}
+    assert out["models"]["rigid"]["walk"] == out["walk"]             # the default body
+    seg = out["models"]["segments"]["walk"]
+    assert seg["body_model"] == "segments" and seg["nv"] == 360
+    assert seg["dominant_stage"] in bench.STAGES

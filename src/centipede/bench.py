@@ -6,7 +6,8 @@ classification included) and once by a bare ``mj_step`` loop that replays the ve
 controls the runner applied, so both follow the same trajectory and meet the same
 contacts (``replay_head_drift`` checks it). Throughput is measured twice: ``batch``
 evaluations as one ``mujoco.batch`` on 1 and 2 threads, and as 1 and 2 worker processes
-(how ``centipede sweep`` scales out).
+(how ``centipede sweep`` scales out). Every body model (``body.model``) is timed this way;
+``dominant_stage`` names MuJoCo's most expensive stage of its step.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import mujoco
 import numpy as np
 
 from . import measures, model, sim
-from .config import RunConfig, resolve
+from .config import BODY_MODELS, RunConfig, resolve
 
 SCENARIOS = {
     "walk": {},
@@ -113,16 +114,30 @@ def bench_scenario(cfg: RunConfig, *, repeat: int = 3, batch: int = 8) -> dict:
         "process_throughput_evals_per_s": {"1": proc[1], "2": proc[2]},
         "process_speedup_2_workers": proc[2] / proc[1],
         "batch_size": batch,
-        "profile_us_per_step": _profile(d),
+        "profile_us_per_step": (prof := _profile(d)),
+        "dominant_stage": max(STAGES, key=prof.get),
+        "body_model": cfg.body.model,
     }
 
 
-def bench(*, repeat: int = 3, duration: float = 100.0, batch: int = 8) -> dict:
-    """Both scenarios' figures (see bench_scenario) plus the machine's core count."""
-    out = {}
-    for name, flat in SCENARIOS.items():
-        out[name] = bench_scenario(resolve(duration=duration, **flat), repeat=repeat,
-                                   batch=batch)
+# mj_step's top-level stages (the pos_* timers are parts of "position")
+STAGES = ("position", "velocity", "actuation", "constraint", "advance")
+
+
+def bench(*, repeat: int = 3, duration: float = 100.0, batch: int = 8,
+          models: tuple[str, ...] = BODY_MODELS) -> dict:
+    """Both scenarios' figures (see bench_scenario) for every body model in ``models``:
+    ``out[scenario]`` for the default body, ``out["models"][model][scenario]`` for each;
+    plus the machine's core count."""
+    out: dict = {"models": {}}
+    default = resolve().body.model
+    for body_model in models:
+        per = out["models"][body_model] = {}
+        for name, flat in SCENARIOS.items():
+            cfg = resolve({"body": {"model": body_model}}, duration=duration, **flat)
+            per[name] = bench_scenario(cfg, repeat=repeat, batch=batch)
+            if body_model == default:
+                out[name] = per[name]
     out["cpu_count"] = os.cpu_count()
     out["mujoco"] = mujoco.__version__
     return out
@@ -152,15 +167,19 @@ def _rtf(cfg: RunConfig) -> dict:
 
 
 def format_table(result: dict) -> str:
-    rows = ["scenario  eval(s)  bare(s)  overhead  realtime  dt     evals/s 1w  2w   speedup"
-            "  processes 1w  2w   speedup"]
-    for name in SCENARIOS:
-        r = result[name]
-        rows.append(f"{name:<8s}  {r['evaluation_wall_s']:6.3f}   {r['bare_mj_step_wall_s']:6.3f}"
-                    f"   {r['overhead_ratio']:6.3f}   {r['realtime_factor']:7.1f}x  "
-                    f"{r['physics_dt']:<5g}  {r['throughput_evals_per_s']['1']:6.2f}  "
-                    f"{r['throughput_evals_per_s']['2']:5.2f}  {r['speedup_2_workers']:5.2f}"
-                    f"  {r['process_throughput_evals_per_s']['1']:6.2f}"
-                    f"  {r['process_throughput_evals_per_s']['2']:5.2f}"
-                    f"  {r['process_speedup_2_workers']:5.2f}")
+    rows = ["model     scenario  eval(s)  bare(s)  overhead  realtime  dt     evals/s 1w  2w   "
+            "speedup  processes 1w  2w   speedup  nv   dominant stage"]
+    for body_model, per in result["models"].items():
+        for name in SCENARIOS:
+            rows.append(f"{body_model:<9s} {name:<8s}  " + _row(per[name]))
     return "\n".join(rows)
+
+
+def _row(r: dict) -> str:
+    return (f"{r['evaluation_wall_s']:6.3f}   {r['bare_mj_step_wall_s']:6.3f}"
+            f"   {r['overhead_ratio']:6.3f}   {r['realtime_factor']:7.1f}x  "
+            f"{r['physics_dt']:<5g}  {r['throughput_evals_per_s']['1']:6.2f}  "
+            f"{r['throughput_evals_per_s']['2']:5.2f}  {r['speedup_2_workers']:5.2f}"
+            f"  {r['process_throughput_evals_per_s']['1']:6.2f}"
+            f"  {r['process_throughput_evals_per_s']['2']:5.2f}"
+            f"  {r['process_speedup_2_workers']:5.2f}  {r['nv']:4d} {r['dominant_stage']}")
