@@ -92,19 +92,27 @@ def _free_model(cfg):
 
 # Every connection of the default body by hand from SPEC §2's table, the paper's reading
 # of category 4: back/belly links 5500 / 5000, left/right (active) links 1500 / 6000,
-# offsets w/2 = h/2 = 0.5. The leg servos at scale 1 so the table's values apply as such.
+# offsets w/2 = h/2 = 0.5. A link's rotational spring reaches the octahedra through its
+# points' in-segment rotational springs (4 x 600 per point, in series); with
+# link_rotation "direct" it counts in full. The leg servos at scale 1 so the table's
+# values apply as such.
 LINK_K = 2 * 5500 + 2 * 1500
-LINK_ROT = 2 * 5000 + 2 * 6000
-TRUNK = {("slide", (1, 0, 0)): LINK_K, ("sway", (0, 1, 0)): LINK_K,
-         ("heave", (0, 0, 1)): LINK_K,
-         ("roll", (1, 0, 0)): LINK_ROT + 2 * 1500 * 0.25 + 2 * 5500 * 0.25,
-         ("pitch", (0, 1, 0)): LINK_ROT + 2 * 5500 * 0.25,
-         ("yaw", (0, 0, 1)): LINK_ROT + 2 * 1500 * 0.25}
+LINK_ROT = {"series": 2 / (2 / 2400 + 1 / 5000) + 2 / (2 / 2400 + 1 / 6000),
+            "direct": 2 * 5000 + 2 * 6000}
+ARM = {"roll": 2 * 1500 * 0.25 + 2 * 5500 * 0.25, "pitch": 2 * 5500 * 0.25,
+       "yaw": 2 * 1500 * 0.25}
+TRUNK = [("slide", (1, 0, 0)), ("sway", (0, 1, 0)), ("heave", (0, 0, 1)),
+         ("roll", (1, 0, 0)), ("pitch", (0, 1, 0)), ("yaw", (0, 0, 1))]
 
 
-@pytest.mark.parametrize("kind,axis", list(TRUNK))
-def test_inter_segment_stiffness_by_measurement(kind, axis):
-    cfg = _cfg(segments=4)
+def _trunk_k(kind, rotation):
+    return LINK_ROT[rotation] + ARM[kind] if kind in ARM else LINK_K
+
+
+@pytest.mark.parametrize("rotation", ["series", "direct"])
+@pytest.mark.parametrize("kind,axis", TRUNK)
+def test_inter_segment_stiffness_by_measurement(kind, axis, rotation):
+    cfg = _cfg({"body": {"model": "segments", "link_rotation": rotation}}, segments=4)
     m, _ = _free_model(cfg)
     rotational = kind in ("roll", "pitch", "yaw")
     for k in range(3):              # joints in the front (k >= 2) or the rear segment
@@ -113,11 +121,12 @@ def test_inter_segment_stiffness_by_measurement(kind, axis):
         parent = int(m.body_parentid[child])
         got = _measure(m, parent, child, m.jnt_pos[jnt.id], axis, rotational,
                        5.0 if rotational else 1.0)
-        assert got == pytest.approx(TRUNK[(kind, axis)], rel=0.05), (k, got)
+        assert got == pytest.approx(_trunk_k(kind, rotation), rel=0.05), (k, got)
 
 
 def test_category4_code_reading_stiffness():
-    cfg = _cfg({"body": {"model": "segments", "category4": "code"}}, segments=3)
+    cfg = _cfg({"body": {"model": "segments", "category4": "code",
+                         "link_rotation": "direct"}}, segments=3)
     m, _ = _free_model(cfg)
     jnt = m.joint(names.trunk_joint(0, "pitch"))
     child = int(jnt.bodyid[0])

@@ -105,6 +105,9 @@ class Body:
     category4: reading of the original's back/belly links between segments: "paper"
         (the paper's table: body_passive) or "code" (its code: the active group's
         values, without a moving target; the ring inside a segment is body_passive).
+    link_rotation: segments model: how an inter-segment link's rotational spring reaches
+        the rigid octahedra: "series" (through its points' in-segment rotational springs,
+        in series) or "direct" (as if its points turned with their segments).
     """
 
     segments: int = 12
@@ -129,6 +132,7 @@ class Body:
     trunk_friction: float = 0.7
     model: str = "rigid"
     category4: str = "paper"
+    link_rotation: str = "series"
 
     def __post_init__(self):
         n = _num("body.segments", self.segments, 3, 64, integer=True)
@@ -153,6 +157,7 @@ class Body:
         _set(self, "trunk_friction", _num("body.trunk_friction", self.trunk_friction, 0, 100))
         _choice("body.model", self.model, BODY_MODELS)
         _choice("body.category4", self.category4, ("paper", "code"))
+        _choice("body.link_rotation", self.link_rotation, ("series", "direct"))
 
     @property
     def leg_lengths(self) -> tuple[float, ...]:
@@ -424,7 +429,7 @@ _SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim"
 # fields added after stores of results were written, by section (see RunConfig.key);
 # a field added later whose default keeps the old behaviour goes here
 ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio"),
-               "body": ("model", "category4"),
+               "body": ("model", "category4", "link_rotation"),
                "controller": ("hold_force",)}
 
 

@@ -90,15 +90,48 @@ class Springs:
     muscle_d: np.ndarray
 
 
+def point_hold(body, point: str) -> tuple[float, float]:
+    """How firmly a trunk point's orientation is held to its octahedron: the summed
+    rotational k and d of the point's links inside its segment."""
+    k = d = 0.0
+    for link in links(body.category4):
+        if link.span == 0 and point in (link.a, link.b) and \
+                {link.a, link.b} <= set(names.POINTS):
+            g = getattr(body, link.group)
+            k, d = k + g.rot_k, d + g.rot_d
+    return k, d
+
+
+def _series(*values: float) -> float:
+    return 0.0 if min(values) <= 0 else 1.0 / sum(1.0 / v for v in values)
+
+
+def link_rotation(body, link: Link) -> tuple[float, float]:
+    """Rotational k, d an inter-segment link adds to each rotation of the connection.
+
+    A link's rotational spring turns its two points' orientations towards each other;
+    with ``body.link_rotation`` "series" each point's orientation is itself held to its
+    octahedron only by its in-segment links' rotational springs (point_hold), so the
+    three act in series; "direct" counts the link's spring as if its points turned with
+    their segments."""
+    g = getattr(body, link.group)
+    if body.link_rotation == "direct":
+        return g.rot_k, g.rot_d
+    ka, da = point_hold(body, link.a)
+    kb, db = point_hold(body, link.b)
+    return _series(ka, g.rot_k, kb), _series(da, g.rot_d, db)
+
+
 def inter_segment(body) -> Springs:
     """Sum the links between neighbouring segments onto the anchor's six directions.
 
-    Each link is a spring of its group's linear k on all three axes and its rotational k
-    on all three rotations. A link at lateral offset y and vertical offset z adds k_lin to
-    each slide, k_lin (y^2 + z^2) to the roll (its y/z springs' lever), k_lin z^2 to the
-    pitch and k_lin y^2 to the yaw (its x spring's lever). The links run along the body
-    axis through the anchor's plane, so to first order the directions decouple. An active
-    link's x spring (and so its yaw lever) is the muscle: its target length moves.
+    Each link is a spring of its group's linear k on all three axes and a rotational
+    spring (link_rotation) on all three rotations. A link at lateral offset y and
+    vertical offset z adds k_lin to each slide, k_lin (y^2 + z^2) to the roll (its y/z
+    springs' lever), k_lin z^2 to the pitch and k_lin y^2 to the yaw (its x spring's
+    lever). The links run along the body axis through the anchor's plane, so to first
+    order the directions decouple. An active link's x spring (and so its yaw lever) is
+    the muscle: its target length moves.
     """
     off = trunk_offsets(body)
     jk, jd, mk, md = np.zeros(6), np.zeros(6), np.zeros(2), np.zeros(2)
@@ -106,8 +139,9 @@ def inter_segment(body) -> Springs:
         if link.span != 1:
             continue
         g = getattr(body, link.group)
+        rk, rd = link_rotation(body, link)
         _, y, z = off[link.a]
-        for j, m, lin, rot in ((jk, mk, g.linear_k, g.rot_k), (jd, md, g.linear_d, g.rot_d)):
+        for j, m, lin, rot in ((jk, mk, g.linear_k, rk), (jd, md, g.linear_d, rd)):
             axial = np.array([lin, lin * y * y])          # x slide, yaw lever
             j[1:3] += lin
             j[3:5] += rot + lin * np.array([y * y + z * z, z * z])
