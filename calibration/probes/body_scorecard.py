@@ -43,6 +43,8 @@ def hit(rule: str, s: dict) -> bool:
         return bool(s["pattern"]) and s["pattern"].startswith(tuple(rule[8:].split("|")))
     if rule.startswith("climb>="):
         return s["status"] == "ok" and s["distance"] >= float(rule[7:])
+    if rule == "held":
+        return s["status"] == "ok"
     if rule.startswith("climb<"):
         return s["status"] == "ok" and s["distance"] < float(rule[6:])
     raise ValueError(f"unknown hit rule {rule!r}")
@@ -102,7 +104,7 @@ def cmd_table(args, spec) -> None:
             if not rs:
                 cells.append("")
                 continue
-            hits = sum(r["hit"] for r in rs)
+            hits = sum(hit(spec["conditions"][cond]["hit"], r) for r in rs)
             dist = [r["distance"] for r in rs if r["distance"] is not None]
             fell = sum(r["status"] == "fell" for r in rs)
             bad = sum(r["status"] == "unstable" for r in rs)

@@ -62,6 +62,10 @@ def add_config_flags(p: argparse.ArgumentParser, *, run_flags: bool = True) -> N
     g.add_argument("--segments", type=str, metavar="N", help="trunk segments, 3-64 (default 12)")
     g.add_argument("--trunk-mass", type=str, metavar="M",
                    help="mass of one trunk segment, 0.01-10 (default 0.3)")
+    g.add_argument("--body-model", type=str, metavar="{rigid,segments}",
+                   help="how the body's connections become MuJoCo elements: rigid "
+                        "(default) or segments (six-way compliant trunk links, knees and "
+                        "feet); see docs/body-models.md")
     if run_flags:
         g.add_argument("--variant", type=str, metavar="{A,C,A+C}",
                        help="leg-phase feedback: angle detector (A), contraction detector "
@@ -83,6 +87,7 @@ def config_from_args(args: argparse.Namespace):
         "segments": _number("body.segments", int)(args.segments) if args.segments else None,
         "trunk_mass": (_number("body.trunk_mass", float)(args.trunk_mass)
                        if args.trunk_mass else None),
+        "body_model": args.body_model,
     }
     if hasattr(args, "variant"):
         if args.variant is not None and args.variant not in VARIANTS:

@@ -499,6 +499,7 @@ FLAT = {
     "leg_length": ("body", "leg_length"),
     "segments": ("body", "segments"),
     "trunk_mass": ("body", "trunk_mass"),
+    "body_model": ("body", "model"),
     "duration": ("sim", "duration"),
     "seed": ("sim", "seed"),
 }
