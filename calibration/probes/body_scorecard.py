@@ -112,7 +112,8 @@ def cmd_table(args, spec) -> None:
             for r in rs:
                 pats[(r["pattern"] or r["status"]).replace("_high", "").replace("_low", "")] += 1
             top = max(pats, key=pats.get)
-            cell = f"{hits}/{len(rs)} ({top} {pats[top]}), {np.mean(dist):.1f}"
+            mean = f"{np.mean(dist):.1f}" if dist else "-"
+            cell = f"{hits}/{len(rs)} ({top} {pats[top]}), {mean}"
             if fell:
                 cell += f", fell {fell}"
             if bad:
@@ -123,8 +124,9 @@ def cmd_table(args, spec) -> None:
         print(f"| {cond} | " + " | ".join(cells) + " |")
     # the paper's climbing comparison: C climbs >= 3 on average and farther than A
     for v in variants:
-        c = [r["distance"] for r in by.get((v, "climb_C_b2.5"), [])]
-        a = [r["distance"] for r in by.get((v, "climb_A_b2.5"), [])]
+        # unstable runs have no distance: they count as 0
+        c = [r["distance"] or 0.0 for r in by.get((v, "climb_C_b2.5"), [])]
+        a = [r["distance"] or 0.0 for r in by.get((v, "climb_A_b2.5"), [])]
         if c and a:
             ok = np.mean(c) >= 3 and np.mean(c) > np.mean(a)
             print(f"\n{v}: C climbs {np.mean(c):.1f}, A {np.mean(a):.1f} -> "
