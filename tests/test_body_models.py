@@ -249,6 +249,11 @@ def test_hold_force_changes_the_run_but_not_the_recorded_force_sign():
     assert (b.timeseries["foot_force_left"] == 0).any()
 
 
+def test_a_batch_does_not_mix_body_models():
+    with pytest.raises(ValueError, match="body model"):
+        sim.run_batch([resolve(duration=0.1), _cfg(duration=0.1)])
+
+
 # ---- store keys ------------------------------------------------------------------------
 
 def test_store_keys_differ_between_models_and_defaults_keep_old_keys():

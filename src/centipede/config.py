@@ -71,7 +71,7 @@ class Connection:
 
     linear_k: force per unit length; linear_d: force per unit speed;
     rot_k: torque per radian; rot_d: torque per rad/s. How each category maps onto MJCF
-    elements is documented in ``model.py`` and the README's design notes.
+    elements, per body model, is documented in docs/body-models.md.
     """
 
     linear_k: float

@@ -170,13 +170,14 @@ def _check_batchable(cfgs: Sequence[RunConfig]) -> None:
     ref = cfgs[0]
 
     def shape(c):
-        return (c.body.segments, c.scenario.name, c.physics.timestep, c.sim.control_dt,
-                c.sim.steps, c.controller.window, c.physics.trunk_joints)
+        return (c.body.segments, c.body.model, c.scenario.name, c.physics.timestep,
+                c.sim.control_dt, c.sim.steps, c.controller.window, c.physics.trunk_joints)
 
     for c in cfgs[1:]:
         if shape(c) != shape(ref):
-            raise ValueError("simulations of one batch must share segments, scenario, "
-                             "timestep, control_dt, duration, window and trunk_joints")
+            raise ValueError("simulations of one batch must share segments, body model, "
+                             "scenario, timestep, control_dt, duration, window and "
+                             "trunk_joints")
 
 
 @functools.lru_cache(maxsize=64)

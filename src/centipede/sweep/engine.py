@@ -437,7 +437,9 @@ class SweepResult:
 
 def _batch_shape(cfg: Mapping) -> tuple:
     """What must agree across one mujoco.batch (see sim.run_batch)."""
-    return (cfg["body"]["segments"], cfg["scenario"]["name"], cfg["physics"]["timestep"],
+    # configs stored before body.model existed are rigid
+    return (cfg["body"]["segments"], cfg["body"].get("model", "rigid"),
+            cfg["scenario"]["name"], cfg["physics"]["timestep"],
             cfg["sim"]["control_dt"], cfg["sim"]["duration"], cfg["controller"]["window"],
             tuple(cfg["physics"]["trunk_joints"]))
 
