@@ -776,7 +776,7 @@ def _masked(infos: dict, b: int) -> dict:
 
 
 @njit(cache=True)
-def _paper(theta, history, total, k, foot_force, length, p, pitch, exact, scale):
+def _paper(theta, history, total, held, k, foot_force, length, p, pitch, exact, scale):
     """One step of the paper's controller (controller.step) from observations, its
     targets as actions (B, 6N-2). foot_force (B, N, 2, 3): the magnitudes are the
     runner's (sim.norm3); exact: rest_length == pitch, so that the muscle actions hand
@@ -789,7 +789,8 @@ def _paper(theta, history, total, k, foot_force, length, p, pitch, exact, scale)
             for s in range(2):
                 force[b, i, s] = sim.norm3(foot_force[b, i, s, 0], foot_force[b, i, s, 1],
                                            foot_force[b, i, s, 2])
-    new, muscle, hip, knee = controller.step(theta, history, total, k, force, length, p)
+    new, muscle, hip, knee = controller.step(theta, history, total, held, k, force, length,
+                                             p)
     theta[:] = new
     window = history.shape[0]
     action = np.empty((nb, 4 * n + 2 * (n - 1)))
@@ -887,6 +888,7 @@ class PaperController:
         s.theta[i] = self._rngs[i].uniform(0.0, controller.TWO_PI, (self.n, 2))
         s.history[:, i] = 0.0
         s.total[i] = 0.0
+        s.held[i] = 0.0
 
     def __call__(self, obs: Mapping[str, np.ndarray]) -> np.ndarray:
         if self._rngs is None:
@@ -899,8 +901,8 @@ class PaperController:
         s = self._state
         force = np.asarray(obs["foot_force"], dtype=np.float64).reshape(b, self.n, 2, 3)
         length = np.asarray(obs["muscle_length"], dtype=np.float64).reshape(b, self.n - 1, 2)
-        action = _paper(s.theta, s.history, s.total, self._k, force, length, self._p,
-                        self._pitch, self._exact, self._scale)
+        action = _paper(s.theta, s.history, s.total, s.held, self._k, force, length,
+                        self._p, self._pitch, self._exact, self._scale)
         self._k += 1
         return action if self.vector else action[0]
 

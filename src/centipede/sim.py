@@ -184,7 +184,7 @@ def record(row, sd, theta, force, length, ix, rec):
 
 
 @njit(cache=True)
-def _tick(k, row, sd, ctrl, theta, history, total, p, geo, ix, rec):
+def _tick(k, row, sd, ctrl, theta, history, total, held, p, geo, ix, rec):
     """Sensors -> controller -> actuators for every simulation, and the recorder row
     (skipped when row < 0). geo: (B, 2) segment pitch and trunk width; ix: the packed
     indices (pack_indices); rec: the recorder's buffer."""
@@ -192,7 +192,8 @@ def _tick(k, row, sd, ctrl, theta, history, total, p, geo, ix, rec):
     force = np.empty((nb, n, 2))
     length = np.empty((nb, n - 1, 2))
     _sense(sd, ix, force, length)
-    new, muscle, hip, knee = controller.step(theta, history, total, k, force, length, p)
+    new, muscle, hip, knee = controller.step(theta, history, total, held, k, force, length,
+                                             p)
     actuate(ctrl, muscle, hip, knee, geo, ix)
     if row >= 0:
         record(np.full(nb, row), sd, theta, force, length, ix, rec)
@@ -203,13 +204,14 @@ def _check_batchable(cfgs: Sequence[RunConfig]) -> None:
     ref = cfgs[0]
 
     def shape(c):
-        return (c.body.segments, c.scenario.name, c.physics.timestep, c.sim.control_dt,
-                c.sim.steps, c.controller.window, c.physics.trunk_joints)
+        return (c.body.segments, c.body.model, c.scenario.name, c.physics.timestep,
+                c.sim.control_dt, c.sim.steps, c.controller.window, c.physics.trunk_joints)
 
     for c in cfgs[1:]:
         if shape(c) != shape(ref):
-            raise ValueError("simulations of one batch must share segments, scenario, "
-                             "timestep, control_dt, duration, window and trunk_joints")
+            raise ValueError("simulations of one batch must share segments, body model, "
+                             "scenario, timestep, control_dt, duration, window and "
+                             "trunk_joints")
 
 
 @functools.lru_cache(maxsize=64)
@@ -351,8 +353,8 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
                 frames["foot_force"].append(
                     np.linalg.norm(sensordata[:, lay.foot_force], axis=-1))
         row = k % rec.size               # a ring: the last rows before any stop are kept
-        _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, p, geo,
-              ix, rec.buf)
+        _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, state.held,
+              p, geo, ix, rec.buf)
         if extras and controls is not None:
             controls[k] = ctrl
         for i, why in physics_step(batch, ids, nsub):
