@@ -238,7 +238,6 @@ def test_help_imports_nothing_heavy(argv):
 
 
 def test_help_latency_within_5x_of_bare_argparse():
-    import statistics
     import time
 
     def wall(args):
@@ -252,9 +251,10 @@ def test_help_latency_within_5x_of_bare_argparse():
     for _ in range(7):                             # interleaved: load hits all alike
         for k, args in cases.items():
             times[k].append(wall(args))
-    med = {k: statistics.median(v) for k, v in times.items()}
-    assert med["top"] / med["bare"] < 5, med
-    assert med["run"] / med["bare"] < 5, med
+    # the fastest of each: load on a shared machine only ever adds time
+    best = {k: min(v) for k, v in times.items()}
+    assert best["top"] / best["bare"] < 5, (best, times)
+    assert best["run"] / best["bare"] < 5, (best, times)
 
 
 def test_top_level_namespace_is_the_documented_api():
@@ -304,7 +304,8 @@ def test_sweep_status_reads_a_store_without_the_extra(tmp_path):
     assert p.returncode == 0, p.stderr
     s = blocked("sweep-status", "--store", "s.db", "--json", cwd=tmp_path)
     assert s.returncode == 0, s.stderr
-    assert json.loads(s.stdout) == {"total": 16, "done": 16, "failed": 0, "unstable": 0}
+    assert json.loads(s.stdout) == {"total": 16, "done": 16, "failed": 0, "unstable": 0,
+                                    "stale": 0}
 
 
 @pytest.mark.parametrize("args", [

@@ -54,7 +54,7 @@ def test_paper_controller_reproduces_centipede_run(env_id, flat, settings, seed)
     ref = centipede.simulate(scenario=scenario, seed=seed, **flat, **settings).summary
     assert info["distance"] == ref["distance"]          # to the bit
     assert info["height_gain"] == ref["height_gain"]
-    assert steps == resolve(**flat).sim.steps
+    assert steps == resolve(scenario=scenario, **flat).sim.steps
     s = info["summary"]
     assert s["status"] == ref["status"] == "ok" and s["distance"] == ref["distance"]
     assert s["pattern"] == ref["pattern"]
