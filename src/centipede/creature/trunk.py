@@ -115,26 +115,26 @@ def _rigid_joints(b, k: int, anchor, body, phys) -> None:
     }
     limits = _limits(body)
     for kind in phys.trunk_joints:
-        jtype, axis, k_, d_ = kinds[kind]
-        j = b.add_joint(name=names.trunk_joint(k, kind), type=jtype, axis=axis, pos=anchor,
-                        stiffness=k_, damping=damp(k_, d_, phys),
-                        armature=phys.trunk_armature)
-        if kind in limits:
-            j.limited = True
-            j.range = limits[kind]
+        _joint(b, k, kind, *kinds[kind], anchor, phys, limits)
 
 
 def _six_way_joints(b, k: int, anchor, body, phys) -> None:
     springs = table.inter_segment(body)
     limits = _limits(body)
     for kind, jtype, axis, col in SIX_WAY:
-        k_, d_ = float(springs.joint_k[col]), float(springs.joint_d[col])
-        j = b.add_joint(name=names.trunk_joint(k, kind), type=jtype, axis=axis, pos=anchor,
-                        stiffness=k_, damping=damp(k_, d_, phys),
-                        armature=phys.trunk_armature)
-        if kind in limits:
-            j.limited = True
-            j.range = limits[kind]
+        _joint(b, k, kind, jtype, axis, float(springs.joint_k[col]),
+               float(springs.joint_d[col]), anchor, phys, limits)
+
+
+def _joint(b, k: int, kind: str, jtype, axis, k_: float, d_: float, anchor, phys,
+           limits) -> None:
+    """One inter-segment joint of connection k: a spring k_ (damping d_), limited where
+    ``limits`` names its kind."""
+    j = b.add_joint(name=names.trunk_joint(k, kind), type=jtype, axis=axis, pos=anchor,
+                    stiffness=k_, damping=damp(k_, d_, phys), armature=phys.trunk_armature)
+    if kind in limits:
+        j.limited = True
+        j.range = limits[kind]
 
 
 def muscles(spec: mujoco.MjSpec, cfg) -> None:
