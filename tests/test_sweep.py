@@ -427,6 +427,36 @@ def test_reproduce_quick_writes_report_and_figures(tmp_path):
     assert again.returncode == 0 and len(_rows(out / "store.db")) == 48 * 3 + 3
 
 
+def test_reproduce_config_is_the_base_of_every_run(tmp_path):
+    """--config puts a base config under all four experiments' runs (as sweep --config
+    does), the report names the body model, and a bad file is one line, exit 2, before
+    anything is written."""
+    toml = tmp_path / "segments.toml"
+    toml.write_text('[body]\nmodel = "segments"\n')
+    out = tmp_path / "rep"
+    p = cli("reproduce", "--grid", "quick", "--duration", "0.05", "--workers", "2",
+            "--config", str(toml), "--out", str(out), "--quiet", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    with Store(out / "store.db", create=False) as st:
+        assert set(st.experiments()) == set(EXPERIMENTS)
+        for name in EXPERIMENTS:
+            assert st.spec(name).base == {"body": {"model": "segments"}}
+        cfgs = st.configs([r["key"] for r in st.rows()])
+    assert len(cfgs) == 48 * 3 + 3
+    assert {c["body"]["model"] for c in cfgs.values()} == {"segments"}
+    # each experiment's own parameters still override the base (Exp. 1 sweeps leg length)
+    assert len({json.dumps(c["body"]["leg_length"]) for c in cfgs.values()}) > 2
+    text = (out / "REPORT.md").read_text()
+    assert "- body model: segments" in text and '"model": "segments"' in text
+    assert "--config" in text                     # the command line, to rerun it
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[body]\nmodel = "blob"\n')
+    b = cli("reproduce", "--config", str(bad), "--out", str(tmp_path / "none"), cwd=tmp_path)
+    lines = b.stderr.strip().splitlines()
+    assert b.returncode == 2 and len(lines) == 1 and "body.model" in lines[0], b.stderr
+    assert "rigid, segments" in lines[0] and not (tmp_path / "none").exists()
+
+
 def test_classify_patterns_named_in_figures():
     from centipede.sweep import figures
     assert set(figures.LABELS) == set(classify.PATTERNS)

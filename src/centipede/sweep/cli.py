@@ -242,11 +242,12 @@ def cmd_reproduce(args) -> int:
     _need("tqdm", "pandas", "xarray", *(("distributed",) if args.dask else ()))
     from . import report
     _stop_on_sigterm()
+    base = _base(args)
     t0 = time.perf_counter()
     try:
         path = report.reproduce(out=args.out, grid=args.grid or "medium", store=args.store,
                                 workers=args.workers, dask=args.dask,
-                                duration=args.duration, trials=args.trials,
+                                duration=args.duration, trials=args.trials, base=base,
                                 progress=not args.quiet, command=_command())
     except OSError as exc:
         if args.dask:
@@ -327,4 +328,8 @@ def register(sub) -> None:
                    help="folder for REPORT.md, the figures and (default) the store "
                         "(default: reproduction)")
     r.add_argument("--store", metavar="FILE", help="SQLite store (default DIR/store.db)")
+    r.add_argument("--config", metavar="FILE.toml",
+                   help="base config for every run of the four experiments (e.g. [body] "
+                        "model = \"segments\", or a [physics] table); each experiment's "
+                        "own parameters override it")
     r.set_defaults(func=cmd_reproduce)

@@ -15,7 +15,7 @@ import platform
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Mapping
 
 import numpy as np
 
@@ -681,15 +681,24 @@ def write(store, out: str | Path, *, command: str | None = None,
             else:
                 mine = [f for f in findings if f.experiment == name]
                 lines.append("- findings: " + ", ".join(f"{f.id} {f.verdict}" for f in mine))
-        phys = {}
+        phys, bodies = {}, {}
         for n in specs:
             keys = [r["key"] for r in st.rows(n)][:1]
             for cfg in st.configs(keys).values():
                 phys.setdefault(json.dumps(cfg["physics"]), []).append(n)
+                bodies.setdefault(cfg["body"].get("model", "rigid"), []).append(n)
+        bases = {json.dumps(s.base, sort_keys=True) for s in specs.values()}
         if phys:
-            lines += ["", "## Physics used", "",
-                      "`physics` of the runs' resolved configs (every run's full config is "
-                      "in the store):", ""]
+            lines += ["", "## Physics used", ""]
+            if bodies:
+                lines.append("- body model: " + "; ".join(
+                    (f"{m} ({', '.join(ns)})" if len(bodies) > 1 else m)
+                    for m, ns in bodies.items()))
+            for blob in sorted(bases):
+                if blob != "{}":
+                    lines.append(f"- base config under every run (`--config`): `{blob}`")
+            lines += ["", "`physics` of the runs' resolved configs (every run's full config "
+                      "is in the store):", ""]
             for blob, names in phys.items():
                 if len(phys) > 1:
                     lines.append(f"{', '.join(names)}:")
@@ -710,9 +719,12 @@ def write(store, out: str | Path, *, command: str | None = None,
 def reproduce(*, out: str | Path = "reproduction", grid: str = "medium",
               store: str | Path | None = None, workers: int | None = None, dask=None,
               duration: float | None = None, trials: int | None = None,
-              progress: bool = True, command: str | None = None) -> Path:
+              base: Mapping | None = None, progress: bool = True,
+              command: str | None = None) -> Path:
     """Run all four experiments into one store, draw their figures and write REPORT.md
-    into ``out``; returns the report's path. Resumes like ``run``."""
+    into ``out``; returns the report's path. Resumes like ``run``. base: a nested config
+    mapping (e.g. ``{"body": {"model": "segments"}}``) under every run, as in ``run``;
+    each experiment's own parameters override it."""
     import time
     from . import engine, figures as figs
     t0 = time.perf_counter()
@@ -723,8 +735,8 @@ def reproduce(*, out: str | Path = "reproduction", grid: str = "medium",
     with engine.SharedPool(workers=workers, dask=dask) as pool:
         for name in EXPERIMENTS:
             computed += engine.run(name, store=store, grid=grid, trials=trials,
-                                   duration=duration, progress=progress, command=command,
-                                   pool=pool).computed
+                                   duration=duration, base=base, progress=progress,
+                                   command=command, pool=pool).computed
     made = {}
     for name in EXPERIMENTS:
         made[name] = figs.figure(store, name, out / f"{name}.png").name
