@@ -25,9 +25,10 @@ def _need_extra() -> None:
 
 
 def cmd_calibrate(args) -> int:
-    from ..sweep.cli import _command, _stop_on_sigterm
+    from ..sweep.cli import _check_backend, _command, _stop_on_sigterm
     from .space import load_space
     from .targets import load_targets
+    _check_backend(args)
     _need_extra()
     space = load_space(args.space)
     targets = load_targets(args.targets)
@@ -59,7 +60,7 @@ def cmd_calibrate(args) -> int:
 
 def register(sub) -> None:
     """Add ``calibrate`` to ``sub`` (subparsers)."""
-    from ..sweep.cli import _int
+    from ..sweep.cli import _int, backend_flags
     c = sub.add_parser(
         "calibrate", help="search physics settings that reproduce the targets (Optuna)",
         description="Run (or resume) a calibration study: an Optuna sampler proposes "
@@ -86,11 +87,7 @@ def register(sub) -> None:
                    help="Optuna sampler: tpe (default), cmaes or random")
     c.add_argument("--seed", type=_int(0, 2**31 - 1), default=0, metavar="K",
                    help="sampler seed (default 0); trial k uses K + k")
-    c.add_argument("--workers", type=_int(1, 4096), metavar="N",
-                   help="local worker processes (default: all cores); ignored with --dask")
-    c.add_argument("--dask", metavar="ADDRESS",
-                   help="evaluate on a dask.distributed cluster: scheduler address "
-                        "(tcp://host:8786) or scheduler file (*.json)")
+    backend_flags(c)
     c.add_argument("--chunk", type=_int(1, 1024), metavar="K",
                    help="runs per mujoco.batch on one worker (default: up to 16)")
     c.add_argument("--json", action="store_true",

@@ -104,13 +104,19 @@ def _run_flags(p: argparse.ArgumentParser, *, variants: bool = True) -> None:
                         "(default: the grid's)")
     g.add_argument("--duration", type=_duration, metavar="S",
                    help="simulated seconds per run, 0.02-10000 (default 100, the paper's)")
+    backend_flags(g)
+    g.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+
+
+def backend_flags(g) -> None:
+    """--workers and --dask: where the sweep engine runs its chunks (checked by
+    _check_backend); shared by every command that computes runs through it."""
     g.add_argument("--workers", type=_int(1, 4096), metavar="N",
                    help="local worker processes (default: all cores); not with --dask "
                         "(the cluster's workers run the chunks)")
     g.add_argument("--dask", metavar="ADDRESS",
                    help="run on a dask.distributed cluster: scheduler address "
                         "(tcp://host:8786) or scheduler file (*.json); see docs/sweeps.md for SLURM")
-    g.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
 
 
 def _check_backend(args) -> None:
