@@ -93,7 +93,17 @@ class Space:
         return json.dumps(self.to_dict(), sort_keys=True, default=str)
 
 
+def check_keys(prefix: str, table: Mapping, allowed: tuple[str, ...]) -> None:
+    """One line naming the first key of ``table`` not in ``allowed`` (field ``prefix`` +
+    key: prefix is "file: " at the top level, "label." below it)."""
+    unknown = sorted(set(table) - set(allowed))
+    if unknown:
+        raise ConfigError(f"{prefix}{unknown[0]}", f"unknown key; allowed: "
+                          f"{', '.join(allowed)}")
+
+
 # --- dotted names ---------------------------------------------------------------------
+
 
 def field_default(name: str, where: str = "") -> Any:
     """The default value of a dotted RunConfig field; ConfigError if there is none."""
@@ -168,10 +178,7 @@ def _param(name: str, spec: Any, where: str) -> Param:
     if not isinstance(spec, Mapping):
         raise ConfigError(label, "must be a table like { low = 0.1, high = 1 } or "
                           "{ choices = [...] }")
-    unknown = sorted(set(spec) - set(PARAM_KEYS))
-    if unknown:
-        raise ConfigError(f"{label}.{unknown[0]}", f"unknown key; allowed: "
-                          f"{', '.join(PARAM_KEYS)}")
+    check_keys(f"{label}.", spec, PARAM_KEYS)
     default = field_default(name, f"{where}parameters.")
     for flag in ("log", "int"):
         if flag in spec and not isinstance(spec[flag], bool):
@@ -208,10 +215,7 @@ def _param(name: str, spec: Any, where: str) -> Param:
 def parse_space(data: Mapping[str, Any], *, path: str = "") -> Space:
     """A :class:`Space` from a TOML mapping; ``path`` names the file in errors."""
     where = f"{path}: " if path else ""
-    unknown = sorted(set(data) - set(SPACE_KEYS))
-    if unknown:
-        raise ConfigError(f"{where}{unknown[0]}", f"unknown key; allowed: "
-                          f"{', '.join(SPACE_KEYS)}")
+    check_keys(where, data, SPACE_KEYS)
     params_in = data.get("parameters")
     if not isinstance(params_in, Mapping) or not params_in:
         raise ConfigError(f"{where}parameters", "needs at least one parameter "

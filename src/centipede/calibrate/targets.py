@@ -38,7 +38,7 @@ from typing import Any, Mapping
 
 from ..classify import PATTERNS
 from ..config import FLAT, ConfigError, load_toml
-from .space import _check_values, field_default, flatten
+from .space import _check_values, check_keys, field_default, flatten
 
 TOP_KEYS = ("objective", "grid", "target")
 OBJECTIVE_KEYS = ("seeds", "duration", "perturbations", "nominal_weight")
@@ -204,13 +204,6 @@ def _seeds(label: str, v: Any) -> tuple[int, ...]:
                       f"integers >= 0, got {v!r}")
 
 
-def _keys(label: str, table: Mapping, allowed: tuple[str, ...]) -> None:
-    unknown = sorted(set(table) - set(allowed))
-    if unknown:
-        raise ConfigError(f"{label}.{unknown[0]}", f"unknown key; allowed: "
-                          f"{', '.join(allowed)}")
-
-
 def _condition_config(label: str, cfg: Any) -> dict[str, Any]:
     """A condition's overrides as dotted names (flat resolve() keywords translated)."""
     if not isinstance(cfg, Mapping):
@@ -246,14 +239,11 @@ def _finding(label: str, t: Mapping, weight: float) -> Finding:
 def parse_targets(data: Mapping[str, Any], *, path: str = "") -> Targets:
     """A :class:`Targets` from a TOML mapping; ``path`` names the file in errors."""
     where = f"{path}: " if path else ""
-    unknown = sorted(set(data) - set(TOP_KEYS))
-    if unknown:
-        raise ConfigError(f"{where}{unknown[0]}", f"unknown key; allowed: "
-                          f"{', '.join(TOP_KEYS)}")
+    check_keys(where, data, TOP_KEYS)
     obj = data.get("objective", {})
     if not isinstance(obj, Mapping):
         raise ConfigError(f"{where}objective", "must be a table")
-    _keys(f"{where}objective", obj, OBJECTIVE_KEYS)
+    check_keys(f"{where}objective.", obj, OBJECTIVE_KEYS)
     seeds = _seeds(f"{where}objective.seeds", obj.get("seeds", 5))
     duration = _number(f"{where}objective.duration", obj.get("duration", 100.0), 0.02, 1e4)
     known = _perturbations()
@@ -270,7 +260,7 @@ def parse_targets(data: Mapping[str, Any], *, path: str = "") -> Targets:
     g = data.get("grid", {})
     if not isinstance(g, Mapping):
         raise ConfigError(f"{where}grid", "must be a table")
-    _keys(f"{where}grid", g, GRID_KEYS)
+    check_keys(f"{where}grid.", g, GRID_KEYS)
     from ..config import VARIANTS
     from ..sweep.experiments import GRIDS, MAX_TRIALS
     if g.get("grid", "quick") not in GRIDS:
@@ -298,10 +288,10 @@ def parse_targets(data: Mapping[str, Any], *, path: str = "") -> Targets:
         label = f"{where}target[{i}]"
         weight = _number(f"{label}.weight", t.get("weight", 1.0), 0, 1e6, lo_open=True)
         if "finding" in t:
-            _keys(label, t, FINDING_KEYS)
+            check_keys(f"{label}.", t, FINDING_KEYS)
             targets.append(_finding(label, t, weight))
             continue
-        _keys(label, t, CONDITION_KEYS)
+        check_keys(f"{label}.", t, CONDITION_KEYS)
         if "name" not in t or not isinstance(t["name"], str) or not t["name"].strip():
             raise ConfigError(f"{label}.name", "a condition needs a name (a non-empty string)")
         cfg = _condition_config(f"{label}.config", t.get("config", {}))
