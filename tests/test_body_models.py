@@ -216,21 +216,13 @@ def test_segments_deterministic(scenario):
     assert a.summary["distance"] == b.summary["distance"]
 
 
-def test_segments_climbing_contacts():
+def test_segments_climbing_contacts(pole_contacts):
     """On the pole the segments body's feet grip with friction 5 and the pole's solref;
     its trunk touches the pole frictionless."""
     cfg = _cfg(scenario="climb", incline=0.0, leg_length=1.5, duration=1.0)
-    res = sim.run(cfg, frame_rate=10)
-    m, lay = model.build(cfg)
-    d = mujoco.MjData(m)
-    d.qpos[:] = res.frames["qpos"][-1]
-    mujoco.mj_forward(m, d)
-    feet = set(lay.foot_geom.ravel().tolist())
-    pole = m.geom(names.POLE).id
     kinds = set()
-    for c in d.contact[:d.ncon]:
-        mine = int(c.geom[0]) if int(c.geom[1]) == pole else int(c.geom[1])
-        if mine in feet:
+    for c, foot, _ in pole_contacts(cfg)[1]:
+        if foot:
             assert c.dim == 3 and c.friction[0] == 5.0
             assert tuple(c.solref) == (cfg.physics.pole_timeconst, cfg.physics.pole_dampratio)
             kinds.add("foot")

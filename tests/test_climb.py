@@ -44,7 +44,7 @@ def test_climb_frictions_and_initial_fold():
 
 
 @pytest.mark.parametrize("pole", [None, (0.06, 3.0)])
-def test_climb_contacts_as_the_spec_says(pole):
+def test_climb_contacts_as_the_spec_says(pole, pole_contacts):
     """The contacts MuJoCo makes (not just the geoms): feet grip with friction 5 and the
     pole's solref, the trunk slides without friction (its geoms outrank the pole's
     condim 3) and keeps the general contact solref."""
@@ -52,16 +52,10 @@ def test_climb_contacts_as_the_spec_says(pole):
     if pole:
         cfg = cfg.replace(physics={"pole_timeconst": pole[0], "pole_dampratio": pole[1]})
     phys = cfg.physics
-    res = sim.run(cfg, frame_rate=10)
-    m, lay = model.build(cfg)
-    d = mujoco.MjData(m)
-    d.qpos[:] = res.frames["qpos"][-1]
-    mujoco.mj_forward(m, d)
-    feet = set(lay.foot_geom.ravel().tolist())
+    m, contacts = pole_contacts(cfg)
     kinds = set()
-    for c in d.contact[:d.ncon]:
-        mine = int(c.geom[0]) if int(c.geom[1]) == m.geom(names.POLE).id else int(c.geom[1])
-        if mine in feet:
+    for c, foot, mine in contacts:
+        if foot:
             assert c.dim == 3 and c.friction[0] == 5.0
             assert tuple(c.solref) == (phys.pole_timeconst, phys.pole_dampratio)
             kinds.add("foot")
