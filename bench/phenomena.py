@@ -1,7 +1,7 @@
 """Counts over seeds of the walking phenomena the test suite checks, for one installed
 MuJoCo: the figures to record when the physics engine's version changes.
 
-    python bench/phenomena.py --seeds 10 [--config FILE.toml] [--json]
+    python bench/phenomena.py --seeds 10 [--config FILE.toml] [--set walk|climb|all] [--json]
 
 Each condition prints how many of the seeds show the accepted pattern, the pattern counts
 and the mean distance; also the perturbed physics (solver iterations x2 with tolerance /10;
@@ -31,6 +31,32 @@ CONDITIONS = [
     ("A+C b2.5 L1.5 retrograde", dict(variant="A+C", beta=2.5, leg_length=1.5),
      ("retrograde",)),
 ]
+# the climbing ones (vertical pole, leg 1.5), with what makes a run a hit: a pattern,
+# "climb>=X" (held on and climbed at least X) or "climb<X" (held on, climbed less than X)
+POLE = dict(scenario="climb", incline=90.0, leg_length=1.5)
+CLIMBING = [
+    ("climb A+C b2.5 in-phase", dict(POLE, variant="A+C", beta=2.5),
+     ("in_phase", "peristaltic")),
+    ("climb C b2.5 >= 3", dict(POLE, variant="C", beta=2.5), "climb>=3"),
+    ("climb A b2.5", dict(POLE, variant="A", beta=2.5), "held"),
+    ("climb A b0 < 1", dict(POLE, variant="A", beta=0.0), "climb<1"),
+    ("climb C b0 < 1", dict(POLE, variant="C", beta=0.0), "climb<1"),
+    ("climb A+C b0 < 1", dict(POLE, variant="A+C", beta=0.0), "climb<1"),
+]
+SETS = {"walk": CONDITIONS, "climb": CLIMBING, "all": CONDITIONS + CLIMBING}
+
+
+def is_hit(ok, s: dict) -> bool:
+    """Whether run summary ``s`` shows the phenomenon (see CLIMBING for the rules)."""
+    if isinstance(ok, tuple):
+        return s["status"] == "ok" and str(s["pattern"]).startswith(ok)
+    if ok == "held":
+        return s["status"] == "ok"
+    if ok.startswith("climb>="):
+        return s["status"] == "ok" and s["distance"] >= float(ok[7:])
+    if ok.startswith("climb<"):
+        return s["status"] == "ok" and s["distance"] < float(ok[6:])
+    raise ValueError(ok)
 PERTURBATIONS = ("nominal", "solver x2, tol /10", "timestep / 2")
 
 
@@ -45,15 +71,17 @@ def _perturbed(base: dict, name: str) -> dict:
     return {**base, "physics": phys}
 
 
-def count(base: dict, seeds: int) -> list[dict]:
+def count(base: dict, seeds: int, conditions=CONDITIONS, nthread: int = 2) -> list[dict]:
     rows = []
-    for name, over, ok in CONDITIONS:
+    for name, over, ok in conditions:
         cfgs = [resolve(base, seed=s, **over) for s in range(seeds)]
-        runs = [r.summary for r in sim.run_batch(cfgs, nthread=2, record="tail")]
+        runs = [r.summary for r in sim.run_batch(cfgs, nthread=nthread, record="tail")]
         pats = [s["pattern"] or s["status"] for s in runs]
-        rows.append({"condition": name, "hits": sum(str(p).startswith(ok) for p in pats),
+        rows.append({"condition": name, "hits": sum(is_hit(ok, s) for s in runs),
                      "seeds": seeds, "patterns": dict(Counter(pats)),
-                     "distance": round(float(np.mean([s["distance"] for s in runs])), 1)})
+                     # unstable runs have no distance: 0, as the scorecard counts them
+                     "distance": round(float(np.mean([s["distance"] or 0.0
+                                                      for s in runs])), 1)})
     return rows
 
 
@@ -62,12 +90,16 @@ def main(argv=None) -> int:
     p.add_argument("--seeds", type=int, default=10)
     p.add_argument("--config", help="base config TOML")
     p.add_argument("--perturb", action="store_true", help="also the perturbed physics")
+    p.add_argument("--set", choices=tuple(SETS), default="walk",
+                   help="which phenomena: the walking ones (default), climbing, or all")
+    p.add_argument("--nthread", type=int, default=2)
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
     base = load_toml(a.config) if a.config else {}
     out = {"mujoco": mujoco.__version__, "seeds": a.seeds, "results": {}}
     for pert in (PERTURBATIONS if a.perturb else ["nominal"]):
-        out["results"][pert] = count(_perturbed(base, pert), a.seeds)
+        out["results"][pert] = count(_perturbed(base, pert), a.seeds, SETS[a.set],
+                                     a.nthread)
     if a.json:
         print(json.dumps(out, indent=1))
         return 0

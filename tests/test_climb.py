@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from centipede import model, names, resolve, sim
+from centipede import config, model, names, resolve, sim
 
 
 @pytest.mark.parametrize("incline", [0.0, 45.0, 90.0, 93.0])
@@ -89,3 +89,39 @@ def test_losing_the_pole_is_reported_fell():
     assert s["status"] == "fell" and "lost the pole at t=" in s["reason"]
     assert s["pattern"] is None and s["distance"] < 0 and s["height_gain"] < 0
     assert s["simulated"] < 20.0
+
+
+@pytest.mark.parametrize("model_name,start,folded", [
+    ("rigid", "auto", True), ("segments", "auto", False),
+    ("rigid", "unfolded", False), ("segments", "folded", True)])
+def test_climbing_start_pose(model_name, start, folded):
+    """scenario.start: the knee starts bent (folded) or straight across the pole's face
+    (unfolded, the original's start); auto folds only the rigid body."""
+    cfg = resolve({"body": {"model": model_name}, "scenario": {"start": start}},
+                  scenario="climb", leg_length=1.5)
+    m, _ = model.build(cfg)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    knee = d.qpos[m.joint(names.knee(3, "left")).qposadr[0]]
+    assert (knee < -math.radians(60)) == folded, knee
+    assert d.ncon == 0 or d.contact.dist.min() > -1e-3                 # no start overlap
+
+
+def test_climbing_start_pose_keys():
+    """A run's key names the start pose it simulated: auto and its resolved pose are the
+    same run; the folded start (every stored run's before the field) stays out of the key;
+    walking runs do not depend on it."""
+    def key(model_name, start, **kw):
+        return resolve({"body": {"model": model_name}, "scenario": {"start": start}},
+                       **kw).key()
+    pole = dict(scenario="climb", leg_length=1.5)
+    assert key("segments", "auto", **pole) == key("segments", "unfolded", **pole)
+    assert key("segments", "auto", **pole) != key("segments", "folded", **pole)
+    assert key("rigid", "auto", **pole) == key("rigid", "folded", **pole)
+    assert key("rigid", "auto", **pole) != key("rigid", "unfolded", **pole)
+    assert key("segments", "folded") == key("segments", "unfolded") == key("segments", "auto")
+
+
+def test_bad_start_pose_is_a_config_error():
+    with pytest.raises(config.ConfigError, match="scenario.start"):
+        resolve({"scenario": {"start": "curled"}})

@@ -55,15 +55,31 @@ def feet_in_contact(ts: dict) -> float | None:
     return float((f > 0).mean()) if len(f) else None
 
 
-def _done() -> set[tuple[str, str, int]]:
+def _current(spec: dict) -> list[dict]:
+    """The stored rows whose config key is still the one the (variant, condition, seed)
+    resolves to today: a row from older code, or of a variant since redefined, is stale."""
     if not RESULTS.exists():
-        return set()
+        return []
     rows = [json.loads(line) for line in RESULTS.read_text().splitlines() if line]
-    return {(r["variant"], r["condition"], r["seed"]) for r in rows}
+    keys: dict = {}
+    out = []
+    for r in rows:
+        t = (r["variant"], r["condition"], r["seed"])
+        if r["variant"] not in spec["variants"] or r["condition"] not in spec["conditions"]:
+            continue
+        if t not in keys:
+            keys[t] = _cfg(spec, *t).key()
+        if r["key"] == keys[t]:
+            out.append(r)
+    return out
+
+
+def _done(spec: dict) -> set[tuple[str, str, int]]:
+    return {(r["variant"], r["condition"], r["seed"]) for r in _current(spec)}
 
 
 def cmd_run(args, spec) -> None:
-    done = _done()
+    done = _done(spec)
     conds = args.conditions or list(spec["conditions"])
     for variant in args.variants:
         for cond in conds:
@@ -90,7 +106,7 @@ def cmd_run(args, spec) -> None:
 
 
 def cmd_table(args, spec) -> None:
-    rows = [json.loads(line) for line in RESULTS.read_text().splitlines() if line]
+    rows = _current(spec)
     by = defaultdict(list)
     for r in rows:
         by[(r["variant"], r["condition"])].append(r)

@@ -20,6 +20,7 @@ from .names import TRUNK_JOINTS
 
 VARIANTS = ("A", "C", "A+C")
 SCENARIOS = ("walk", "climb")
+START_POSES = ("auto", "folded", "unfolded")
 INTEGRATORS = ("discrete", "implicitfast", "implicit", "euler")
 SOLVERS = ("Newton", "CG", "PGS")
 CONES = ("elliptic", "pyramidal")
@@ -228,6 +229,11 @@ class Scenario:
 
     incline: pole angle above the horizontal in degrees, 0-93 (90 vertical).
     fold: neutral foot angle folded towards the belly when climbing (degrees, 0-180).
+    start: the climbing start pose. "folded": each knee starts bent towards the belly as far
+        as the foot clears the pole (at most ``fold``); "unfolded": the legs start straight
+        across the pole's face, as the original placed the creature, and the fold target
+        curls the feet around the pole's edges from the first step; "auto" (default):
+        folded for the rigid body (it was calibrated so), unfolded for the compliant ones.
     pole_width: side of the square pole; pole_length: its length (0: long enough for the
         run, derived from the duration).
     """
@@ -235,6 +241,7 @@ class Scenario:
     name: str = "walk"
     incline: float = 90.0
     fold: float = 115.0
+    start: str = "auto"
     pole_width: float = 1.12
     pole_length: float = 0.0
 
@@ -242,12 +249,19 @@ class Scenario:
         _choice("scenario.name", self.name, SCENARIOS)
         _set(self, "incline", _num("scenario.incline", self.incline, 0, 93))
         _set(self, "fold", _num("scenario.fold", self.fold, 0, 180))
+        _choice("scenario.start", self.start, START_POSES)
         _set(self, "pole_width", _num("scenario.pole_width", self.pole_width, 0.2, 10))
         _set(self, "pole_length", _num("scenario.pole_length", self.pole_length, 0, 1e4))
 
     @property
     def climbing(self) -> bool:
         return self.name == "climb"
+
+    def start_pose(self, body_model: str) -> str:
+        """The resolved start pose ("folded" or "unfolded") for a body model."""
+        if self.start != "auto":
+            return self.start
+        return "folded" if body_model == "rigid" else "unfolded"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -405,13 +419,20 @@ class RunConfig:
     def key(self) -> str:
         """Content hash of the resolved config (seed included): a run's identity. Fields
         in ADDED_LATER are left out while at their default, so that a run stored before
-        they existed keeps its key (it is the same run)."""
+        they existed keeps its key (it is the same run); so is a folded climbing start."""
         d = self.to_dict()
         for sec, names in ADDED_LATER.items():
             defaults = _SECTIONS[sec]()
             for name in names:
                 if d[sec][name] == getattr(defaults, name):
                     del d[sec][name]
+        # the start pose as simulated: absent where it is the folded one every run stored
+        # before the field existed had ("auto" and its resolved pose are the same run)
+        pose = self.scenario.start_pose(self.body.model) if self.scenario.climbing else None
+        if pose in (None, "folded"):
+            del d["scenario"]["start"]
+        else:
+            d["scenario"]["start"] = pose
         if self.body.model in MODEL_VERSIONS:
             d["model_version"] = MODEL_VERSIONS[self.body.model]
         blob = json.dumps(d, sort_keys=True, separators=(",", ":"))

@@ -70,8 +70,9 @@ def build(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, 
                    size=(0.05, 0, 0), rgba=LEG_RGBA, **VISUAL_GEOM)
     hip_b.add_geom(name=f"{hip}_point", type=mujoco.mjtGeom.mjGEOM_SPHERE,
                    pos=(0, sign * upper, 0), size=(r, 0, 0), rgba=LEG_RGBA, **knee_contact)
-    # the knee starts folded (climbing) through the joint's reference angle
-    phi = fold_start(body, leg, scen.pole_width / 2, math.degrees(fold)) if climb else 0.0
+    # the knee starts folded (climbing, start "folded") through the joint's reference angle
+    folded = climb and scen.start_pose(body.model) == "folded"
+    phi = fold_start(body, leg, scen.pole_width / 2, math.degrees(fold)) if folded else 0.0
     c, s = math.cos(-phi / 2), math.sin(-phi / 2)
     knee = names.knee(i, side)
     knee_b = hip_b.add_body(name=knee, pos=(0, sign * upper, 0),
