@@ -275,3 +275,14 @@ def test_segments_key_carries_the_model_version(monkeypatch):
 def test_unknown_body_model_is_a_config_error():
     with pytest.raises(config.ConfigError, match="body.model"):
         resolve({"body": {"model": "mass_points"}})
+
+
+def test_link_yaw_scale_scales_only_the_inter_segment_yaw_spring():
+    base, soft = _cfg(), _cfg({"body": {"model": "segments"},
+                               "physics": {"link_yaw_scale": 0.35}})
+    (m0, _), (m1, _) = model.build(base), model.build(soft)
+    for kind in ("slide", "sway", "heave", "roll", "pitch", "yaw"):
+        j = names.trunk_joint(3, kind)
+        k0, k1 = m0.jnt_stiffness[m0.joint(j).id], m1.jnt_stiffness[m1.joint(j).id]
+        assert k1 == pytest.approx(k0 * (0.35 if kind == "yaw" else 1.0)), kind
+    assert base.key() != soft.key()

@@ -314,6 +314,9 @@ class Physics:
         hinges (the original's rotational drives act on mass-point orientations, which
         shape the trunk only indirectly; the trunk's bending stiffness comes from the
         linear springs' lever arms).
+    link_yaw_scale: segments model: multiplies the inter-segment yaw spring and damper
+        (the rotational drives' share of the bending stiffness between neighbouring
+        segments; the active links' lever arm, in the muscles, is not scaled).
     damping_time: every spring and servo gets damping >= stiffness * damping_time (s).
         Stiffness is integrated explicitly; damping implicitly, so at step h a spring of
         any stiffness on a light link is stable when damping > stiffness * h / 2.
@@ -345,6 +348,7 @@ class Physics:
     damping_time: float = 0.05
     trunk_joints: tuple[str, ...] = ("slide", "yaw", "pitch")
     trunk_rot_scale: float = 0.3
+    link_yaw_scale: float = 1.0
 
     def __post_init__(self):
         _set(self, "timestep", _num("physics.timestep", self.timestep, 1e-5, 0.1, lo_open=True))
@@ -376,6 +380,8 @@ class Physics:
         _set(self, "damping_time", _num("physics.damping_time", self.damping_time, 0, 1))
         _set(self, "trunk_rot_scale", _num("physics.trunk_rot_scale", self.trunk_rot_scale,
                                            0, 100))
+        _set(self, "link_yaw_scale", _num("physics.link_yaw_scale", self.link_yaw_scale,
+                                          0, 100))
         _set(self, "muscle_force", _num("physics.muscle_force", self.muscle_force, 0, 1e7))
         _set(self, "foot_force_max", _num("physics.foot_force_max", self.foot_force_max, 0,
                                           1e7))
@@ -448,7 +454,7 @@ _SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim"
              "physics": Physics}
 # fields added after stores of results were written, by section (see RunConfig.key);
 # a field added later whose default keeps the old behaviour goes here
-ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio"),
+ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio", "link_yaw_scale"),
                "body": ("model", "category4", "link_rotation"),
                "controller": ("hold_force",)}
 

@@ -122,8 +122,9 @@ def _six_way_joints(b, k: int, anchor, body, phys) -> None:
     springs = table.inter_segment(body)
     limits = _limits(body)
     for kind, jtype, axis, col in SIX_WAY:
-        _joint(b, k, kind, jtype, axis, float(springs.joint_k[col]),
-               float(springs.joint_d[col]), anchor, phys, limits)
+        scale = phys.link_yaw_scale if kind == "yaw" else 1.0
+        _joint(b, k, kind, jtype, axis, scale * float(springs.joint_k[col]),
+               scale * float(springs.joint_d[col]), anchor, phys, limits)
 
 
 def _joint(b, k: int, kind: str, jtype, axis, k_: float, d_: float, anchor, phys,
