@@ -20,6 +20,7 @@ from .names import TRUNK_JOINTS
 
 VARIANTS = ("A", "C", "A+C")
 SCENARIOS = ("walk", "climb")
+START_POSES = ("auto", "folded", "unfolded")
 INTEGRATORS = ("discrete", "implicitfast", "implicit", "euler")
 SOLVERS = ("Newton", "CG", "PGS")
 CONES = ("elliptic", "pyramidal")
@@ -228,6 +229,11 @@ class Scenario:
 
     incline: pole angle above the horizontal in degrees, 0-93 (90 vertical).
     fold: neutral foot angle folded towards the belly when climbing (degrees, 0-180).
+    start: the climbing start pose. "folded": each knee starts bent towards the belly as far
+        as the foot clears the pole (at most ``fold``); "unfolded": the legs start straight
+        across the pole's face, as the original placed the creature, and the fold target
+        curls the feet around the pole's edges from the first step; "auto" (default):
+        folded for the rigid body (it was calibrated so), unfolded for the compliant ones.
     pole_width: side of the square pole; pole_length: its length (0: long enough for the
         run, derived from the duration).
     """
@@ -235,6 +241,7 @@ class Scenario:
     name: str = "walk"
     incline: float = 90.0
     fold: float = 115.0
+    start: str = "auto"
     pole_width: float = 1.12
     pole_length: float = 0.0
 
@@ -242,12 +249,19 @@ class Scenario:
         _choice("scenario.name", self.name, SCENARIOS)
         _set(self, "incline", _num("scenario.incline", self.incline, 0, 93))
         _set(self, "fold", _num("scenario.fold", self.fold, 0, 180))
+        _choice("scenario.start", self.start, START_POSES)
         _set(self, "pole_width", _num("scenario.pole_width", self.pole_width, 0.2, 10))
         _set(self, "pole_length", _num("scenario.pole_length", self.pole_length, 0, 1e4))
 
     @property
     def climbing(self) -> bool:
         return self.name == "climb"
+
+    def start_pose(self, body_model: str) -> str:
+        """The resolved start pose ("folded" or "unfolded") for a body model."""
+        if self.start != "auto":
+            return self.start
+        return "folded" if body_model == "rigid" else "unfolded"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -300,6 +314,9 @@ class Physics:
         hinges (the original's rotational drives act on mass-point orientations, which
         shape the trunk only indirectly; the trunk's bending stiffness comes from the
         linear springs' lever arms).
+    link_yaw_scale: segments model: multiplies the inter-segment yaw spring and damper
+        (the rotational drives' share of the bending stiffness between neighbouring
+        segments; the active links' lever arm, in the muscles, is not scaled).
     damping_time: every spring and servo gets damping >= stiffness * damping_time (s).
         Stiffness is integrated explicitly; damping implicitly, so at step h a spring of
         any stiffness on a light link is stable when damping > stiffness * h / 2.
@@ -331,6 +348,7 @@ class Physics:
     damping_time: float = 0.05
     trunk_joints: tuple[str, ...] = ("slide", "yaw", "pitch")
     trunk_rot_scale: float = 0.3
+    link_yaw_scale: float = 1.0
 
     def __post_init__(self):
         _set(self, "timestep", _num("physics.timestep", self.timestep, 1e-5, 0.1, lo_open=True))
@@ -362,6 +380,8 @@ class Physics:
         _set(self, "damping_time", _num("physics.damping_time", self.damping_time, 0, 1))
         _set(self, "trunk_rot_scale", _num("physics.trunk_rot_scale", self.trunk_rot_scale,
                                            0, 100))
+        _set(self, "link_yaw_scale", _num("physics.link_yaw_scale", self.link_yaw_scale,
+                                          0, 100))
         _set(self, "muscle_force", _num("physics.muscle_force", self.muscle_force, 0, 1e7))
         _set(self, "foot_force_max", _num("physics.foot_force_max", self.foot_force_max, 0,
                                           1e7))
@@ -405,13 +425,20 @@ class RunConfig:
     def key(self) -> str:
         """Content hash of the resolved config (seed included): a run's identity. Fields
         in ADDED_LATER are left out while at their default, so that a run stored before
-        they existed keeps its key (it is the same run)."""
+        they existed keeps its key (it is the same run); so is a folded climbing start."""
         d = self.to_dict()
         for sec, names in ADDED_LATER.items():
             defaults = _SECTIONS[sec]()
             for name in names:
                 if d[sec][name] == getattr(defaults, name):
                     del d[sec][name]
+        # the start pose as simulated: absent where it is the folded one every run stored
+        # before the field existed had ("auto" and its resolved pose are the same run)
+        pose = self.scenario.start_pose(self.body.model) if self.scenario.climbing else None
+        if pose in (None, "folded"):
+            del d["scenario"]["start"]
+        else:
+            d["scenario"]["start"] = pose
         if self.body.model in MODEL_VERSIONS:
             d["model_version"] = MODEL_VERSIONS[self.body.model]
         blob = json.dumps(d, sort_keys=True, separators=(",", ":"))
@@ -427,7 +454,7 @@ _SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim"
              "physics": Physics}
 # fields added after stores of results were written, by section (see RunConfig.key);
 # a field added later whose default keeps the old behaviour goes here
-ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio"),
+ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio", "link_yaw_scale"),
                "body": ("model", "category4", "link_rotation"),
                "controller": ("hold_force",)}
 
