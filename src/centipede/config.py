@@ -23,11 +23,11 @@ SCENARIOS = ("walk", "climb")
 INTEGRATORS = ("discrete", "implicitfast", "implicit", "euler")
 SOLVERS = ("Newton", "CG", "PGS")
 CONES = ("elliptic", "pyramidal")
-BODY_MODELS = ("rigid", "segments")
+BODY_MODELS = ("rigid", "segments", "mass_points")
 # version of the physics code that builds and steps each body model: part of a run's key
 # (RunConfig.key) for every model but "rigid" (whose stored runs predate it), so runs of
 # different bodies or code never mix in one store; bump it when a model's physics changes
-MODEL_VERSIONS = {"segments": 1}
+MODEL_VERSIONS = {"segments": 1, "mass_points": 1}
 
 
 def _num(name: str, value: Any, lo: float | None = None, hi: float | None = None, *,
@@ -99,7 +99,8 @@ class Body:
     model: how the connections become MJCF (docs/body-models.md): "rigid" (one rigid
         body per segment on an axial slide and hinges, legs two servoed hinges) or
         "segments" (rigid octahedra joined in all six directions, every knee and foot a
-        six-way compliant child).
+        six-way compliant child) or "mass_points" (every mass point its own body, every
+        connection a six-way spring: the original's structure).
     category4: reading of the original's back/belly links between segments: "paper"
         (the paper's table: body_passive) or "code" (its code: the active group's
         values, without a moving target; the ring inside a segment is body_passive).

@@ -386,8 +386,8 @@ class _Worlds:
         self.alen = bt.bind("actuator_length")
         self.avel = bt.bind("actuator_velocity")
         self.ix = sim.pack_indices(lay)
-        self.geo = np.tile([cfg.body.pitch, cfg.body.width], (b, 1))
-        self.segs = np.array([self.model.body(names.segment(i)).id for i in range(n)])
+        self.geo = sim.geometry([cfg] * b, lay)
+        self.segs = lay.segment_body
         self.legs = np.stack([lay.hip_ctrl, lay.knee_ctrl], axis=-1)    # (N, 2, 2)
         self.head = lay.front[n - 1]
         self.head_pair = np.stack([lay.front[n - 1], lay.back[n - 1]])
@@ -648,8 +648,7 @@ class _Viewer:
                                                    show_left_ui=False, show_right_ui=False)
         with self.handle.lock():
             self.handle.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-            self.handle.cam.trackbodyid = self.model.body(
-                names.segment(cfg.body.segments // 2)).id
+            self.handle.cam.trackbodyid = int(lay.segment_body[cfg.body.segments // 2])
             (self.handle.cam.distance, self.handle.cam.azimuth,
              self.handle.cam.elevation) = video.camera_view(cfg, self.model.vis.global_.fovy)
 

@@ -19,6 +19,7 @@ import mujoco
 import numpy as np
 
 from . import creature, names, worlds
+from .creature import points
 from .config import RunConfig
 from .worlds.pole import pole_length  # noqa: F401  (public: the pole's length of a run)
 
@@ -36,6 +37,7 @@ def build_spec(cfg: RunConfig) -> mujoco.MjSpec:
     spec.worldbody.add_camera(name="follow", mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM,
                               pos=root.pos + place.camera, xyaxes=_look_at(place.camera),
                               fovy=50)
+    creature.finish(spec, cfg)
     return spec
 
 
@@ -74,11 +76,17 @@ class Layout:
     foot_force (N, 2, 3): sensordata indices of each foot's net contact force;
     muscle_length (N-1, 2): sensordata index of each muscle's length;
     front, back (N, 3): sensordata indices of each segment's front/back point sites;
-    slide_ctrl, yaw_ctrl (N-1,): ctrl indices of each connection's muscle-pair drives;
+    slide_ctrl, yaw_ctrl (N-1,): ctrl indices of each connection's two muscle drives
+    (rigid, segments: the pair's axial slide and yaw; mass_points: the left and the
+    right link's axial slide);
+    drive_mix (2, 4): how each of the two drives' targets follows from the two sides'
+    target lengths l_L, l_R: sign * (m0 l_L + m1 l_R + m2 pitch) / width^m3;
     muscle_sign (N-1,): +1 where the connection's joints sit in the front segment, -1
     where they sit in the rear one (the tree is rooted at the middle segment);
     hip_ctrl, knee_ctrl (N, 2): ctrl indices of the leg servos;
-    foot_geom (N, 2): geom ids of the feet.
+    foot_geom (N, 2): geom ids of the feet;
+    segment_body (N,): a body that stands for each segment's pose (the segment's body;
+    mass_points: its top point).
     """
 
     segments: int
@@ -88,10 +96,12 @@ class Layout:
     back: np.ndarray
     slide_ctrl: np.ndarray
     yaw_ctrl: np.ndarray
+    drive_mix: np.ndarray
     muscle_sign: np.ndarray
     hip_ctrl: np.ndarray
     knee_ctrl: np.ndarray
     foot_geom: np.ndarray
+    segment_body: np.ndarray
 
     @classmethod
     def of(cls, model: mujoco.MjModel, segments: int) -> "Layout":
@@ -104,9 +114,23 @@ class Layout:
         def act(name):
             return model.actuator(name).id
 
-        def front_child(k):  # is the connection's joint in segment k+1?
-            jnt = model.joint(names.trunk_joint(k, "slide"))
-            return model.body(int(jnt.bodyid[0])).name == names.segment(k + 1)
+        # mass_points: one drive per side on the active link's axial slide
+        per_side = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR,
+                                     names.muscle_drive(0, "left")) >= 0
+        kinds = names.SIDES if per_side else ("slide", "yaw")
+        if per_side:
+            mix = np.array([[1.0, 0.0, -1.0, 0.0], [0.0, 1.0, -1.0, 0.0]])
+            seg_body = [model.body(points.body_name(i, "top")).id for i in range(n)]
+        else:
+            mix = np.array([[0.5, 0.5, -1.0, 0.0], [-1.0, 1.0, 0.0, 1.0]])
+            seg_body = [model.body(names.segment(i)).id for i in range(n)]
+
+        def front_child(k):  # is the connection's (first drive's) joint in segment k+1?
+            jnt = int(model.actuator(names.muscle_drive(k, kinds[0])).trnid[0])
+            child = model.body(int(model.jnt_bodyid[jnt])).name
+            if per_side:
+                return child == points.body_name(k + 1, "left")
+            return child == names.segment(k + 1)
 
         return cls(
             segments=n,
@@ -115,13 +139,15 @@ class Layout:
                                     for k in range(n - 1)]),
             front=np.array([sens(names.point_sensor(i, "front")) for i in range(n)]),
             back=np.array([sens(names.point_sensor(i, "back")) for i in range(n)]),
-            slide_ctrl=np.array([act(names.muscle_drive(k, "slide")) for k in range(n - 1)]),
-            yaw_ctrl=np.array([act(names.muscle_drive(k, "yaw")) for k in range(n - 1)]),
+            slide_ctrl=np.array([act(names.muscle_drive(k, kinds[0])) for k in range(n - 1)]),
+            yaw_ctrl=np.array([act(names.muscle_drive(k, kinds[1])) for k in range(n - 1)]),
+            drive_mix=mix,
             muscle_sign=np.array([1.0 if front_child(k) else -1.0 for k in range(n - 1)]),
             hip_ctrl=np.array([[act(names.hip(i, s)) for s in sides] for i in range(n)]),
             knee_ctrl=np.array([[act(names.knee(i, s)) for s in sides] for i in range(n)]),
             foot_geom=np.array([[model.geom(names.foot(i, s)).id for s in sides]
                                 for i in range(n)]),
+            segment_body=np.array(seg_body),
         )
 
 

@@ -103,6 +103,8 @@ def _segment_points(front_site: np.ndarray, back_site: np.ndarray):
 # per-segment columns of the packed index array (see pack_indices) ...
 IX_FOOT, IX_LEN, IX_FRONT, IX_BACK = 0, 6, 8, 11      # foot force: side * 3 + axis
 IX_SLIDE, IX_YAW, IX_SIGN, IX_HIP, IX_KNEE, IX_COLS = 14, 15, 16, 17, 19, 21
+# columns of geo (see geometry): segment pitch, trunk width, the two drives' mix
+GEO_PITCH, GEO_WIDTH, GEO_MIX, GEO_COLS = 0, 1, 2, 10
 # ... and first columns of the recorder's (theta and force: side; points: axis)
 REC_THETA, REC_FRONT, REC_BACK, REC_FORCE, REC_LENGTH, REC_COLS = 0, 2, 5, 8, 10, 12
 
@@ -123,6 +125,13 @@ def pack_indices(lay: model.Layout) -> np.ndarray:
     ix[:-1, IX_YAW] = lay.yaw_ctrl
     ix[:-1, IX_SIGN] = lay.muscle_sign.astype(np.int64)
     return ix
+
+
+def geometry(cfgs, lay: model.Layout) -> np.ndarray:
+    """(B, GEO_COLS) per simulation: segment pitch, trunk width and the layout's
+    drive_mix (2 x 4), what :func:`actuate` reads besides the indices."""
+    mix = np.asarray(lay.drive_mix, dtype=float).ravel()
+    return np.array([[c.body.pitch, c.body.width, *mix] for c in cfgs])
 
 
 @njit(cache=True)
@@ -149,17 +158,23 @@ def _sense(sd, ix, force, length):
 @njit(cache=True)
 def actuate(ctrl, muscle, hip, knee, geo, ix):
     """Write the targets into ctrl, (B, nu): muscle target lengths (B, N-1, 2) become
-    each connection's slide and yaw drive, hip and knee targets (B, N, 2, rad) the leg
-    servos'. geo: (B, 2) segment pitch and trunk width. Shared by the runner and the
-    Gymnasium environment, so both apply the same targets identically."""
+    each connection's two muscle drives' targets (mixed as the layout's ``drive_mix``
+    says: the rigid and segments models' pair slide and yaw, the mass_points model's
+    left and right links), hip and knee targets (B, N, 2, rad) the leg servos'. geo:
+    (B, GEO_COLS) from :func:`geometry`. Shared by the runner, the Gymnasium environment
+    and the viewer, so all apply the same targets identically."""
     n = hip.shape[1]
     for b in range(ctrl.shape[0]):
         pitch, width = geo[b, 0], geo[b, 1]
         for j in range(n - 1):
             ml, mr = muscle[b, j, 0], muscle[b, j, 1]
             sign = ix[j, IX_SIGN]
-            ctrl[b, ix[j, IX_SLIDE]] = sign * (0.5 * (ml + mr) - pitch)
-            ctrl[b, ix[j, IX_YAW]] = sign * (mr - ml) / width
+            for d in range(2):
+                c = GEO_MIX + 4 * d
+                v = sign * (geo[b, c] * ml + geo[b, c + 1] * mr + geo[b, c + 2] * pitch)
+                if geo[b, c + 3] != 0.0:
+                    v = v / width
+                ctrl[b, ix[j, IX_SLIDE + d]] = v
         for i in range(n):
             for s in range(2):
                 ctrl[b, ix[i, IX_HIP + s]] = hip[b, i, s]
@@ -186,7 +201,7 @@ def record(row, sd, theta, force, length, ix, rec):
 @njit(cache=True)
 def _tick(k, row, sd, ctrl, theta, history, total, held, p, geo, ix, rec):
     """Sensors -> controller -> actuators for every simulation, and the recorder row
-    (skipped when row < 0). geo: (B, 2) segment pitch and trunk width; ix: the packed
+    (skipped when row < 0). geo: (B, GEO_COLS), see geometry; ix: the packed
     indices (pack_indices); rec: the recorder's buffer."""
     nb, n = theta.shape[0], theta.shape[1]
     force = np.empty((nb, n, 2))
@@ -319,7 +334,7 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
     batch.reset()
 
     p = controller.params(cfgs)
-    geo = np.array([[c.body.pitch, c.body.width] for c in cfgs])
+    geo = geometry(cfgs, lay)
     state = controller.initial_state([c.sim.seed for c in cfgs], n, ref.controller.window)
     rec = _Recorder(steps, b, n, record)
     status = ["ok"] * b

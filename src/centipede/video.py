@@ -295,8 +295,7 @@ class FrameRenderer:
         lay = model_mod.Layout.of(self.model, cfg.body.segments)
         self.feet = lay.foot_geom                                  # (N, 2) geom ids
         self.foot_rgba = self.model.geom_rgba[self.feet].copy()
-        self.segments = np.array([self.model.body(names.segment(i)).id
-                                  for i in range(cfg.body.segments)])
+        self.segments = lay.segment_body
         try:
             self.renderer = mujoco.Renderer(self.model, height=size[1], width=size[0])
         except Exception as exc:  # noqa: BLE001
@@ -447,7 +446,7 @@ class Live:
         mujoco.mj_forward(self.model, self.data)
         n = cfg.body.segments
         self._p = controller.params([cfg])
-        self._geo = np.array([[cfg.body.pitch, cfg.body.width]])
+        self._geo = sim.geometry([cfg], self.layout)
         self._state = controller.initial_state([cfg.sim.seed], n, cfg.controller.window)
         lay = self.layout
         self._ix = sim.pack_indices(lay)
@@ -517,7 +516,7 @@ def view(cfg: RunConfig) -> float:
     with handle:
         with handle.lock():
             handle.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-            handle.cam.trackbodyid = m.body(names.segment(cfg.body.segments // 2)).id
+            handle.cam.trackbodyid = int(live.layout.segment_body[cfg.body.segments // 2])
             (handle.cam.distance, handle.cam.azimuth,
              handle.cam.elevation) = camera_view(cfg, m.vis.global_.fovy)
         start = time.perf_counter()

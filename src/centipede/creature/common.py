@@ -10,7 +10,7 @@ LEG_RGBA = (0.35, 0.22, 0.12, 1.0)
 FOOT_RGBA = (0.15, 0.15, 0.15, 1.0)
 MUSCLE_RGBA = (0.85, 0.25, 0.45, 1.0)
 
-MODELS = ("rigid", "segments")
+MODELS = ("rigid", "segments", "mass_points")
 
 
 def damp(k: float, d: float, phys) -> float:

@@ -4,8 +4,8 @@ categories 2 (legs: knee <-> its left/right point) and 1 (feet: foot <-> knee).
 The knee's connection sits under the left/right point at belly level, the foot's at the
 knee. Its active direction is a hinge driven by a position servo: the hip yaw (target
 rotation theta) and the knee roll (target rotation psi), with the rigid model's servo
-calibration (``physics.hip_scale``, ``knee_scale``). In the ``segments`` model the other
-five directions of each connection are compliant too: three slides with the group's
+calibration (``physics.hip_scale``, ``knee_scale``). In the ``segments`` and
+``mass_points`` models the other five directions of each connection are compliant too: three slides with the group's
 linear k/d and two hinges with its rotational k/d (the original's six-way drive).
 """
 
@@ -44,16 +44,20 @@ def fold_start(body, leg: float, pole_half: float, fold_deg: float) -> float:
 
 
 def build(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, cfg,
-          knee_contact: dict, foot_contact: dict) -> None:
+          knee_contact: dict, foot_contact: dict, at=None) -> None:
+    """Add segment i's leg on one side to ``seg`` (the segment's body, or in the
+    ``mass_points`` model the left/right point's body); ``at`` is the knee connection's
+    anchor in ``seg``'s frame (default: under the left/right point at belly level)."""
     body, phys, scen = cfg.body, cfg.physics, cfg.scenario
     climb = scen.climbing
     fold = math.radians(scen.fold) if climb else 0.0
     w, h, r = body.width, body.height, body.point_radius
     m = body.leg_mass / 2
-    six_way = body.model == "segments"
+    six_way = body.model != "rigid"
     upper, lower = 0.3 * leg, 0.7 * leg
     sphere_inertia = (0.4 * m * r * r,) * 3
-    hip_b = seg.add_body(name=names.hip(i, side), pos=(0, sign * w / 2, -h / 2),
+    at = (0, sign * w / 2, -h / 2) if at is None else at
+    hip_b = seg.add_body(name=names.hip(i, side), pos=at,
                          mass=m, ipos=(0, sign * upper, 0), inertia=sphere_inertia,
                          explicitinertial=True)
     hip_kp, hip_kv = _servo_gains(body.knee_trunk, phys.hip_scale, phys)
