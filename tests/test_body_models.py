@@ -7,9 +7,13 @@ import numpy as np
 import pytest
 
 from centipede import config, model, names, resolve, sim
-from centipede.creature import table
+from centipede.creature import points, table
 
 SEGMENTS = {"body": {"model": "segments"}}
+POINTS = {"body": {"model": "mass_points"}}
+COMPLIANT = {"segments": SEGMENTS, "mass_points": POINTS}
+# the mass_points body costs ~5x the segments body per step: shorter behaviour runs
+SECONDS = {"segments": 5.0, "mass_points": 3.0}
 
 
 def _cfg(base=SEGMENTS, **flat):
@@ -176,10 +180,11 @@ def test_segments_element_counts(n):
         assert m.nv == 360                 # the original's reduced body (ORIGINAL.md)
 
 
-def test_segments_rest_pose_like_rigid():
+@pytest.mark.parametrize("name", list(COMPLIANT))
+def test_rest_pose_like_rigid(name):
     """Same points, same feet, same muscle lengths at rest as the rigid body."""
     out = []
-    for base in (None, SEGMENTS):
+    for base in (None, COMPLIANT[name]):
         m, lay = model.build(resolve(base))
         d = mujoco.MjData(m)
         mujoco.mj_forward(m, d)
@@ -187,6 +192,189 @@ def test_segments_rest_pose_like_rigid():
                     d.sensordata[lay.muscle_length].copy()))
     np.testing.assert_allclose(out[0][0], out[1][0], atol=1e-12)
     np.testing.assert_allclose(out[1][1], 1.0)
+
+
+# ---- mass_points: every connection by measurement -------------------------------------
+
+def _isolated(m, joints=(), weld=None, actuators=()):
+    """Copy of the compiled model in which only the named joints' springs, the named weld
+    and actuators act (damping kept, so it comes to rest), without gravity or contacts:
+    one link of the mass-point network on its own."""
+    m = m.__copy__()
+    keep = {m.joint(j).id for j in joints}
+    for j in range(m.njnt):
+        if j not in keep:
+            m.jnt_stiffness[j] = 0.0
+    m.eq_active0[:] = 0
+    if weld is not None:
+        m.eq_active0[m.eq(weld).id] = 1
+    acts = {m.actuator(a).id for a in actuators}
+    for a in range(m.nu):
+        if a not in acts:
+            m.actuator_gainprm[a, 0] = 0.0
+            m.actuator_biasprm[a, 1] = 0.0
+    m.opt.gravity[:] = 0.0
+    m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    return m
+
+
+def _six(m, parent, child, size=1.0):
+    """Static stiffness of the parent-child link along x, y, z and about x, y, z."""
+    return np.array([_measure(m, parent, child, np.zeros(3), ax, rot, size)
+                     for rot in (False, True) for ax in np.eye(3)])
+
+
+def _tree_links(cfg):
+    """One tree link of each kind (group, active): child -> Edge."""
+    _, tree = points.tree(cfg.body)
+    out = {}
+    for child, e in sorted(tree.items()):
+        out.setdefault((e.group, e.active), (child, e))
+    return out
+
+
+@pytest.mark.parametrize("reading", table.CATEGORY4)
+def test_mass_points_tree_links_stiffness_by_measurement(reading):
+    """Every kind of tree link (its child's three slides and ball joint, the muscle's
+    axial slide a position actuator of kp = linear_k) holds the table's six values."""
+    cfg = _cfg({"body": {"model": "mass_points", "category4": reading}}, segments=3)
+    m, _ = _free_model(cfg)
+    kinds = _tree_links(cfg)
+    assert {g for g, _ in kinds} == {"body_internal", "body_active"} | \
+        ({"body_passive"} if reading == "code" else set())
+    for (group, active), (child, e) in kinds.items():
+        acts = [names.muscle_drive(e.k, e.side)] if active else []
+        mi = _isolated(m, [points.link_joint(child, k) for k in ("sx", "sy", "sz", "ball")],
+                       actuators=acts)
+        g = getattr(cfg.body, group)
+        got = _six(mi, mi.body(e.a).id, mi.body(child).id)
+        want = np.r_[[g.linear_k] * 3, [g.rot_k] * 3]
+        np.testing.assert_allclose(got, want, rtol=0.05, err_msg=f"{group} {e.a}->{child}")
+
+
+@pytest.mark.parametrize("part", list(LEGS))
+def test_mass_points_leg_links_stiffness_by_measurement(part):
+    """Knees and feet are the segments model's six-way children, here of the left/right
+    point's body: the table's values in all six directions."""
+    cfg = _cfg(POINTS, segments=3).replace(physics={"hip_scale": 1.0, "knee_scale": 1.0})
+    m, _ = _free_model(cfg)
+    child = m.body((names.hip if part == "hip" else names.knee)(1, "left")).id
+    parent = int(m.body_parentid[child])
+    leg = [j for j in range(m.njnt) if int(m.jnt_bodyid[j]) == child]
+    mi = _isolated(m, [m.joint(j).name for j in leg],
+                   actuators=[names.hip(1, "left") if part == "hip" else names.knee(1, "left")])
+    lin, rot = LEGS[part]
+    got = np.array([_measure(mi, parent, child, np.zeros(3), ax, r, 0.5 if not r else 2.0)
+                    for r in (False, True) for ax in np.eye(3)])
+    np.testing.assert_allclose(got, np.r_[[lin] * 3, [rot] * 3], rtol=0.05)
+
+
+def test_mass_points_weld_law_by_measurement():
+    """A loop weld on its own: its static stiffness in all six directions is what
+    points.weld_stiffness reads from MuJoCo's soft-constraint rows (s / ((1 - d) A*),
+    rotations times torquescale^2 / 4), within 5 %: the law the calibration uses."""
+    cfg = _cfg(POINTS, segments=3)
+    m, _ = _free_model(cfg)
+    seen = set()
+    for e in points.loops(cfg.body):
+        kind = (e.group, e.a.split("_")[1] if "_" in e.a else "shared",
+                e.b.split("_")[1] if "_" in e.b else "shared")
+        if kind in seen:
+            continue
+        seen.add(kind)
+        mi = _isolated(m, weld=points.weld_name(e))
+        d = mujoco.MjData(mi)
+        mujoco.mj_forward(mi, d)
+        law = points.weld_stiffness(mi, d)[mi.eq(points.weld_name(e)).id]
+        got = _six(mi, mi.body(e.a).id, mi.body(e.b).id)
+        np.testing.assert_allclose(got, law, rtol=0.05, err_msg=str(kind))
+    assert len(seen) >= 5
+
+
+def test_mass_points_welds_at_rest_hold_the_table_on_average():
+    """In the full body at rest every loop weld's stiffness (by the law verified above)
+    averages the table's value over the three axes (one solref per weld cannot set them
+    separately), within 5 %, for forces and torques alike; per axis it deviates by less
+    than 2x (the spread MuJoCo's effective metric gives the rows, see
+    docs/body-models.md)."""
+    cfg = _cfg(POINTS)
+    m, _ = model.build(cfg)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    ks = points.weld_stiffness(m, d)
+    loops = points.loops(cfg.body)
+    assert len(ks) == len(loops) == 128
+    for e in loops:
+        g = getattr(cfg.body, e.group)
+        r = ks[m.eq(points.weld_name(e)).id] / np.r_[[g.linear_k] * 3, [g.rot_k] * 3]
+        assert r[:3].mean() == pytest.approx(1.0, rel=0.05), e
+        assert r[3:].mean() == pytest.approx(1.0, rel=0.05), e
+        assert (r > 0.5).all() and (r < 2.0).all(), (e, r)
+
+
+@pytest.mark.parametrize("n", [3, 12, 20])
+def test_mass_points_element_counts(n):
+    """Every mass point a body (the front/back points shared), every tree link six DoF
+    (three slides, a ball), every other link a weld."""
+    m, lay = model.build(_cfg(POINTS, segments=n))
+    points_n = 4 * n + (n + 1)
+    assert m.nbody == 1 + points_n + 4 * n
+    assert m.njnt == 1 + 4 * (points_n - 1) + 2 * n * 12
+    assert m.nv == 6 + 6 * (points_n - 1) + 2 * n * 12
+    assert m.neq == (12 * n + 4 * (n - 1)) - (points_n - 1)
+    assert (m.eq_type == mujoco.mjtEq.mjEQ_WELD).all()
+    assert m.nu == 2 * (n - 1) + 4 * n and m.ntendon == 2 * (n - 1)
+    assert m.nsensor == 2 * n + 2 * (n - 1) + 2 * n
+    assert np.allclose(m.geom_size[m.geom_type == mujoco.mjtGeom.mjGEOM_SPHERE, 0], 0.15)
+    assert lay.foot_force.shape == (n, 2, 3)
+    if n == 12:
+        assert (m.nbody, m.nv, m.neq) == (110, 654, 128)    # the feasibility probe's body
+
+
+def test_mass_points_masses_scale_with_the_trunk():
+    for trunk in (0.06, 0.3, 3.78):
+        m, _ = model.build(_cfg(POINTS, trunk_mass=trunk))
+        pt = m.body(points.body_name(5, "top")).id
+        shared = m.body(points.body_name(5, "back")).id
+        end = m.body(points.body_name(0, "back")).id
+        knee = m.body(names.hip(5, "left")).id
+        assert m.body_mass[pt] == pytest.approx(trunk / 6)
+        assert m.body_mass[shared] == pytest.approx(2 * trunk / 6)
+        assert m.body_mass[end] == pytest.approx(trunk / 6)
+        assert m.body_mass[knee] == pytest.approx(0.05)
+        legs = 12 * 2 * 0.1
+        assert m.body_mass[1:].sum() == pytest.approx(12 * trunk + legs)
+
+
+def test_mass_points_muscle_drive_moves_the_links_target():
+    """The one actuate path drives the per-side links: a left target length of 0.9
+    shortens the left link (right one at rest length stays longer)."""
+    cfg = _cfg(POINTS, segments=4)
+    m, lay = _free_model(cfg)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    ix = sim.pack_indices(lay)
+    geo = sim.geometry([cfg], lay)
+    muscle = np.ones((1, 3, 2))
+    muscle[0, :, 0] = 0.9
+    ctrl = np.zeros((1, m.nu))
+    sim.actuate(ctrl, muscle, np.zeros((1, 4, 2)), np.zeros((1, 4, 2)), geo, ix)
+    d.ctrl[:] = ctrl[0]
+    for _ in range(200):
+        mujoco.mj_step(m, d)
+    length = d.sensordata[lay.muscle_length]
+    assert (length[:, 0] < 0.99).all() and (length[:, 0] < length[:, 1] - 0.01).all()
+    # the drive alone, with the link's own springs only, reaches the target length
+    k = 1
+    e = points.tree(cfg.body)[1][points.body_name(k + 1, "left") if k >= 2 else
+                                 points.body_name(k, "left")]
+    mi = _isolated(m, [points.link_joint(e.b, j) for j in ("sx", "sy", "sz", "ball")],
+                   actuators=[names.muscle_drive(k, "left")])
+    di = mujoco.MjData(mi)
+    di.ctrl[:] = ctrl[0]
+    for _ in range(400):
+        mujoco.mj_step(mi, di)
+    assert di.sensordata[lay.muscle_length[k, 0]] == pytest.approx(0.9, abs=1e-6)
 
 
 # ---- behaviour -------------------------------------------------------------------------
@@ -197,29 +385,33 @@ EXTREMES = [dict(beta=0.0), dict(beta=3.1), dict(leg_length=1.0), dict(leg_lengt
             dict(scenario="climb", incline=93.0, leg_length=1.5)]
 
 
+@pytest.mark.parametrize("name", list(COMPLIANT))
 @pytest.mark.parametrize("flat", EXTREMES, ids=lambda f: "-".join(f"{k}{v}" for k, v in
                                                                    f.items()))
-def test_segments_stable_at_sweep_extremes(flat):
-    cfgs = [_cfg(variant=v, duration=5.0, **flat) for v in ("A", "C", "A+C")]
+def test_stable_at_sweep_extremes(flat, name):
+    cfgs = [_cfg(COMPLIANT[name], variant=v, duration=SECONDS[name], **flat)
+            for v in ("A", "C", "A+C")]
     for r in sim.run_batch(cfgs, nthread=2, record="tail"):
         assert r.summary["status"] != "unstable", r.summary.get("reason")
         assert np.isfinite(r.summary["distance"])
 
 
+@pytest.mark.parametrize("name", list(COMPLIANT))
 @pytest.mark.parametrize("scenario", ["walk", "climb"])
-def test_segments_deterministic(scenario):
+def test_deterministic(scenario, name):
     kw = dict(scenario=scenario, leg_length=1.5) if scenario == "climb" else {}
-    cfg = _cfg(duration=2.0, seed=3, **kw)
+    cfg = _cfg(COMPLIANT[name], duration=2.0, seed=3, **kw)
     a, b = sim.run(cfg), sim.run(cfg)
     for key in a.timeseries:
         np.testing.assert_array_equal(a.timeseries[key], b.timeseries[key])
     assert a.summary["distance"] == b.summary["distance"]
 
 
-def test_segments_climbing_contacts(pole_contacts):
-    """On the pole the segments body's feet grip with friction 5 and the pole's solref;
-    its trunk touches the pole frictionless."""
-    cfg = _cfg(scenario="climb", incline=0.0, leg_length=1.5, duration=1.0)
+@pytest.mark.parametrize("name", list(COMPLIANT))
+def test_climbing_contacts(pole_contacts, name):
+    """On the pole the compliant bodies' feet grip with friction 5 and the pole's solref;
+    their trunk touches the pole frictionless."""
+    cfg = _cfg(COMPLIANT[name], scenario="climb", incline=0.0, leg_length=1.5, duration=1.0)
     kinds = set()
     for c, foot, _ in pole_contacts(cfg)[1]:
         if foot:
@@ -253,8 +445,9 @@ def test_store_keys_differ_between_models_and_defaults_keep_old_keys():
     keys = {rigid.key(), _cfg().key(),
             _cfg({"body": {"model": "segments", "category4": "code"}}).key(),
             rigid.replace(controller={"hold_force": True}).key(),
-            rigid.replace(body={"category4": "code"}).key()}
-    assert len(keys) == 5
+            rigid.replace(body={"category4": "code"}).key(), _cfg(POINTS).key(),
+            _cfg({"body": {"model": "mass_points", "category4": "code"}}).key()}
+    assert len(keys) == 7
     # fields at their default stay out of the key: a store written before they existed
     # resumes (its keys were computed without them)
     d = rigid.to_dict()
@@ -264,14 +457,15 @@ def test_store_keys_differ_between_models_and_defaults_keep_old_keys():
     assert config.from_dict(d).key() == rigid.key()
 
 
-def test_segments_key_carries_the_model_version(monkeypatch):
-    cfg = _cfg()
+@pytest.mark.parametrize("name", list(COMPLIANT))
+def test_key_carries_the_model_version(monkeypatch, name):
+    cfg = _cfg(COMPLIANT[name])
     before = cfg.key()
-    monkeypatch.setitem(config.MODEL_VERSIONS, "segments", config.MODEL_VERSIONS["segments"] + 1)
+    monkeypatch.setitem(config.MODEL_VERSIONS, name, config.MODEL_VERSIONS[name] + 1)
     assert cfg.key() != before
     assert resolve().key() == resolve().key()
 
 
 def test_unknown_body_model_is_a_config_error():
     with pytest.raises(config.ConfigError, match="body.model"):
-        resolve({"body": {"model": "mass_points"}})
+        resolve({"body": {"model": "springs"}})

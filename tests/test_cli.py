@@ -23,7 +23,7 @@ BAD = [
     (["--beta", "nan"], "controller.beta", "[0, 10]"),
     (["--duration", "-5"], "sim.duration", "[0.02, 10000]"),
     (["--trunk-mass", "abc"], "body.trunk_mass", "number"),
-    (["--body-model", "mass_points"], "body.model", "rigid, segments"),
+    (["--body-model", "springs"], "body.model", "rigid, segments, mass_points"),
     (["--config", "/nonexistent/cfg.toml"], "--config", "not found"),
 ]
 

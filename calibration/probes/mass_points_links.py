@@ -4,14 +4,16 @@ For each link (a tree joint set or a loop weld) all *other* springs are switched
 the compiled model (joint stiffness 0, other welds inactive, muscle and leg servos
 without gain; damping kept so the body comes to rest), gravity and contacts off; an
 equal and opposite force (torque) pair is applied at the link's child point, and the
-static relative deflection gives the link's stiffness along each axis. Printed per link
-kind: the table's k and the measured k (linear x/y/z, rotational x/y/z).
+static relative deflection gives the link's stiffness along each axis. Tree links are
+compared with the table; loop welds with MuJoCo's soft-constraint law as
+``points.weld_stiffness`` reads it from the (isolated) model, which verifies that law;
+then the law gives every weld's stiffness in the full 12-segment body at rest, compared
+with the table per direction (one solref per weld sets the mean over the three axes).
 
-    python calibration/probes/mass_points_links.py [--segments 4] [--category4 paper]
+    python calibration/probes/mass_points_links.py [--segments 4] [--category4 paper] \
         [--json calibration/probes/mass_points_links.json]
 
-Used to choose the loop closure (soft welds with direct solref s = K (1 - d) A and
-torquescale for the rotational part, A = the two bodies' body_invweight0).
+Output of the default run: mass_points_links.txt / .json next to this file.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from centipede.creature import points
 
 def isolate(m: mujoco.MjModel, keep_joints=(), keep_weld=None, keep_actuators=()):
     """Copy of m with only the named joints' springs, weld and actuators acting."""
-    m = mujoco.MjModel.from_xml_string("<mujoco/>") if False else m.__copy__()
+    m = m.__copy__()
     keep_j = {m.joint(j).id for j in keep_joints}
     for j in range(m.njnt):
         if j not in keep_j:
@@ -83,65 +85,83 @@ def stiffness(m, parent, child, axis, rotational, size, steps=3000, tol=1e-9):
 
 
 def measure_link(m, cfg, parent_name, child_name, weld=None):
-    """Measured (linear k x/y/z, rotational k x/y/z) of one link."""
+    """Measured (linear k x/y/z, rotational k x/y/z) of one link, isolated, and for a
+    weld what MuJoCo's soft-constraint law (points.weld_stiffness) predicts for the
+    isolated model."""
     _, tree = points.tree(cfg.body)
     if weld is None:
-        kinds = ("sx", "sy", "sz", "ball")
-        joints = [points.link_joint(child_name, k) for k in kinds]
-        acts = []
+        joints = [points.link_joint(child_name, k) for k in ("sx", "sy", "sz", "ball")]
         e = tree[child_name]
-        if e.active:
-            acts = [f"conn{e.k:02d}_{e.side}_drive"]
+        acts = [f"conn{e.k:02d}_{e.side}_drive"] if e.active else []
         mi = isolate(m, keep_joints=joints, keep_actuators=acts)
     else:
         mi = isolate(m, keep_weld=weld)
     a, b = mi.body(parent_name).id, mi.body(child_name).id
-    lin = [stiffness(mi, a, b, ax, False, 1.0)[0] for ax in np.eye(3)]
-    rot = [stiffness(mi, a, b, ax, True, 1.0)[0] for ax in np.eye(3)]
-    return lin, rot
+    got = np.array([stiffness(mi, a, b, ax, False, 1.0)[0] for ax in np.eye(3)] +
+                   [stiffness(mi, a, b, ax, True, 1.0)[0] for ax in np.eye(3)])
+    law = None
+    if weld is not None:
+        d = mujoco.MjData(mi)
+        mujoco.mj_forward(mi, d)
+        law = points.weld_stiffness(mi, d)[mi.eq(weld).id]
+    return got, law
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--segments", type=int, default=4)
+    ap.add_argument("--segments", type=int, default=4,
+                    help="body measured link by link (default 4)")
     ap.add_argument("--category4", default="paper")
     ap.add_argument("--json", default=None)
     args = ap.parse_args(argv)
-    cfg = resolve({"body": {"model": "mass_points", "category4": args.category4}},
-                  segments=args.segments)
+    body = {"model": "mass_points", "category4": args.category4}
+    cfg = resolve({"body": body}, segments=args.segments)
     m, _ = model.build(cfg)
-    rows = []
+    out = {"segments": args.segments, "category4": args.category4, "tree": [], "welds": []}
     _, tree = points.tree(cfg.body)
-    seen = set()
     for child, e in sorted(tree.items()):
-        key = ("tree", e.group, e.active)
-        if key in seen:
-            continue
-        seen.add(key)
-        lin, rot = measure_link(m, cfg, e.a, child)
-        rows.append(dict(kind="tree", group=e.group, active=e.active, a=e.a, b=child,
-                         lin=lin, rot=rot))
+        g = getattr(cfg.body, e.group)
+        table = np.r_[[g.linear_k] * 3, [g.rot_k] * 3]
+        got, _ = measure_link(m, cfg, e.a, child)
+        out["tree"].append(dict(a=e.a, b=child, group=e.group, active=e.active,
+                                measured_over_table=(got / table).tolist()))
     for e in points.loops(cfg.body):
-        key = ("weld", e.group, e.a.split("_")[-2:][0] if "_" in e.a else "j",
-               e.b.split("_")[-2:][0] if "_" in e.b else "j")
-        if key in seen:
-            continue
-        seen.add(key)
-        lin, rot = measure_link(m, cfg, e.a, e.b, weld=points.weld_name(e))
-        rows.append(dict(kind="weld", group=e.group, active=e.active, a=e.a, b=e.b,
-                         lin=lin, rot=rot))
-    for r in rows:
-        g = getattr(cfg.body, r["group"])
-        r["table"] = [g.linear_k, g.rot_k]
-        r["lin_ratio"] = [x / g.linear_k for x in r["lin"]]
-        r["rot_ratio"] = [x / g.rot_k if g.rot_k else float("nan") for x in r["rot"]]
-        print(f"{r['kind']:5s} {r['group']:14s} {r['a']:>16s} -> {r['b']:16s} "
-              f"lin/table {np.round(r['lin_ratio'], 4)}  rot/table "
-              f"{np.round(r['rot_ratio'], 4)}")
+        got, law = measure_link(m, cfg, e.a, e.b, weld=points.weld_name(e))
+        out["welds"].append(dict(a=e.a, b=e.b, group=e.group,
+                                 measured_over_law=(got / law).tolist()))
+    # the full 12-segment body at rest: each weld's stiffness by the verified law
+    full = resolve({"body": body})
+    mf, _ = model.build(full)
+    d = mujoco.MjData(mf)
+    mujoco.mj_forward(mf, d)
+    ks = points.weld_stiffness(mf, d)
+    ratios = []
+    for e in points.loops(full.body):
+        g = getattr(full.body, e.group)
+        ratios.append(ks[mf.eq(points.weld_name(e)).id] /
+                      np.r_[[g.linear_k] * 3, [g.rot_k] * 3])
+    ratios = np.array(ratios)
+    out["full_body_welds_over_table"] = dict(
+        n=len(ratios), min=ratios.min(axis=0).tolist(), max=ratios.max(axis=0).tolist(),
+        mean_lin_axes=np.mean(ratios[:, :3], axis=1).tolist(),
+        mean_rot_axes=np.mean(ratios[:, 3:], axis=1).tolist())
+
+    t = np.array([r["measured_over_table"] for r in out["tree"]])
+    w = np.array([r["measured_over_law"] for r in out["welds"]])
+    print(f"{args.segments} segments, category4 {args.category4}")
+    print(f"tree links ({len(t)}): measured / table, min {t.min():.4f} max {t.max():.4f}")
+    print(f"loop welds ({len(w)}): measured / MuJoCo's law, min {w.min():.4f} "
+          f"max {w.max():.4f}")
+    fb = out["full_body_welds_over_table"]
+    print(f"12-segment body, {fb['n']} welds at rest, law / table per direction "
+          f"(x y z rx ry rz):")
+    print("  min " + " ".join(f"{v:.3f}" for v in fb["min"]))
+    print("  max " + " ".join(f"{v:.3f}" for v in fb["max"]))
+    print(f"  mean over x/y/z: {min(fb['mean_lin_axes']):.4f}-{max(fb['mean_lin_axes']):.4f};"
+          f" over rx/ry/rz: {min(fb['mean_rot_axes']):.4f}-{max(fb['mean_rot_axes']):.4f}")
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump(dict(segments=args.segments, category4=args.category4, links=rows),
-                      fh, indent=1)
+            json.dump(out, fh, indent=1)
     return 0
 
 

@@ -232,11 +232,11 @@ def _rtf(cfg: RunConfig) -> dict:
 
 
 def format_table(result: dict) -> str:
-    rows = ["model     scenario  eval(s)  bare(s)  overhead  realtime  dt     evals/s 1w  2w   "
+    rows = ["model       scenario  eval(s)  bare(s)  overhead  realtime  dt     evals/s 1w  2w   "
             "speedup  processes 1w  2w   speedup  nv   dominant stage"]
     for body_model, per in result["models"].items():
         for name in SCENARIOS:
-            rows.append(f"{body_model:<9s} {name:<8s}  " + _row(per[name]))
+            rows.append(f"{body_model:<11s} {name:<8s}  " + _row(per[name]))
     return "\n".join(rows)
 
 

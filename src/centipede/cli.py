@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-from .config import VARIANTS, load_toml, resolve
+from .config import BODY_MODELS, VARIANTS, load_toml, resolve
 from .errors import ConfigError, UsageError
 
 EXIT_USAGE = 2
@@ -222,6 +222,9 @@ def cmd_export_mjcf(args) -> int:
 def cmd_bench(args) -> int:
     if args.scaling and args.gym:
         raise UsageError("--gym: cannot be combined with --scaling; choose one")
+    if args.body_model is not None and (args.scaling or args.gym):
+        raise UsageError("--body-model: only for the default bench, not with --scaling or "
+                         "--gym")
     if args.scaling and args.repeat is not None:
         raise UsageError("--repeat: has no meaning with --scaling (each body is timed "
                          "once); leave it out")
@@ -258,7 +261,8 @@ def cmd_bench(args) -> int:
                       f"{r['vector_env_ratio']:.3f} (CPU time {r['vector_env_ratio_cpu']:.3f}),"
                       f" distances equal: {r['distances_equal']}")
         return 0
-    result = bench.bench(repeat=args.repeat, duration=duration)
+    models = BODY_MODELS if args.body_model is None else (args.body_model,)
+    result = bench.bench(repeat=args.repeat, duration=duration, models=models)
     print(json.dumps(result, indent=None if args.json else 2) if args.json
           else bench.format_table(result))
     return 0
@@ -378,6 +382,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--duration", type=float, default=None,
                    help="simulated seconds per evaluation (default 100, the paper's; "
                         "with --scaling 20)")
+    b.add_argument("--body-model", default=None, choices=BODY_MODELS, metavar="MODEL",
+                   help="time only this body model (default: every one: "
+                        f"{', '.join(BODY_MODELS)}; not with --scaling or --gym)")
     b.add_argument("--scaling", action="store_true",
                    help="instead: real-time factor against segments (6-48) and leg length")
     b.add_argument("--gym", action="store_true",
