@@ -64,10 +64,11 @@ def add_config_flags(p: argparse.ArgumentParser, *, run_flags: bool = True) -> N
     g.add_argument("--segments", type=str, metavar="N", help="trunk segments, 3-64 (default 12)")
     g.add_argument("--trunk-mass", type=str, metavar="M",
                    help="mass of one trunk segment, 0.01-10 (default 0.3)")
-    g.add_argument("--body-model", type=str, metavar="{rigid,segments}",
+    g.add_argument("--body-model", type=str, metavar="{" + ",".join(BODY_MODELS) + "}",
                    help="how the body's connections become MuJoCo elements: rigid "
-                        "(default) or segments (six-way compliant trunk links, knees and "
-                        "feet); see docs/body-models.md")
+                        "(default), segments (six-way compliant trunk links, knees and "
+                        "feet) or mass_points (every mass point a body, every connection "
+                        "a six-way spring); see docs/body-models.md")
     if run_flags:
         g.add_argument("--variant", type=str, metavar="{A,C,A+C}",
                        help="leg-phase feedback: angle detector (A), contraction detector "
