@@ -8,7 +8,7 @@ from centipede import bench, resolve
 
 
 def test_bare_replay_follows_the_same_trajectory():
-    for flat, body in [(f, m) for f in bench.SCENARIOS.values() for m in ("rigid", "segments")]:
+    for flat, body in [(f, m) for f in bench.SCENARIOS.values() for m in ("rigid", "segments", "mass_points")]:
         r = bench.bench_scenario(resolve({"body": {"model": body}}, duration=2.0, **flat),
                                  repeat=1, batch=2)
         assert r["replay_head_drift"] == 0.0
@@ -27,8 +27,19 @@ def test_bench_json_keys():
                     "realtime_factor", "physics_dt", "throughput_evals_per_s",
                     "speedup_2_workers"):
             assert key in out[name], (name, key)
-    assert set(out["models"]) == {"rigid", "segments"}
+    assert set(out["models"]) == {"rigid", "segments", "mass_points"}
     assert out["models"]["rigid"]["walk"] == out["walk"]             # the default body
     seg = out["models"]["segments"]["walk"]
     assert seg["body_model"] == "segments" and seg["nv"] == 360
     assert seg["dominant_stage"] in bench.STAGES
+    assert out["models"]["mass_points"]["walk"]["nv"] == 654
+
+
+def test_bench_one_body_model():
+    p = subprocess.run([sys.executable, "-m", "centipede", "bench", "--json", "--repeat", "1",
+                        "--duration", "0.5", "--body-model", "segments"], capture_output=True,
+                       text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert set(out["models"]) == {"segments"}
+    assert out["models"]["segments"]["walk"]["body_model"] == "segments"

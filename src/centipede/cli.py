@@ -224,8 +224,8 @@ def cmd_bench(args) -> int:
     if args.scaling and args.gym:
         raise UsageError("--gym: cannot be combined with --scaling; choose one")
     if args.body_model is not None and (args.scaling or args.gym):
-        raise UsageError("--body-model: only for the default bench, not with --scaling or "
-                         "--gym")
+        raise UsageError("--body-model: has no meaning with --scaling or --gym (they time "
+                         "the default body); leave it out")
     if args.scaling and args.repeat is not None:
         raise UsageError("--repeat: has no meaning with --scaling (each body is timed "
                          "once); leave it out")
