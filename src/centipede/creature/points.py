@@ -132,7 +132,7 @@ def positions(body) -> dict[str, np.ndarray]:
 def build(spec: mujoco.MjSpec, cfg, place) -> mujoco.MjsBody:
     """Point bodies, tree joints, loop welds, legs and muscle drives; returns the root."""
     body, phys = cfg.body, cfg.physics
-    n, r, rad = body.segments, body.segments // 2, body.point_radius
+    n, rad = body.segments, body.point_radius
     pos = positions(body)
     root, parent = tree(body)
     solref = (phys.contact_timeconst, phys.contact_dampratio)
@@ -144,12 +144,16 @@ def build(spec: mujoco.MjSpec, cfg, place) -> mujoco.MjsBody:
     children: dict[str, list[str]] = {}
     for child, e in parent.items():
         children.setdefault(e.a, []).append(child)
-    made: dict[str, mujoco.MjsBody] = {}
+
+    # body name -> (segment, point): the shared points as their rear segment's "back"
+    # (the head's front point as segment n)
+    point_of = {body_name(i, w): (i, w) for i in range(n) for w in names.POINTS
+                if w != "front"}
+    point_of[body_name(n - 1, "front")] = (n, "back")
 
     def add(name: str, b: mujoco.MjsBody) -> None:
-        made[name] = b
-        shared = name.startswith("joint")
-        i = int(name[5:7]) if shared else int(name[3:5])
+        i, where = point_of[name]
+        shared = where == "back"
         mass = point_m * (2 if shared and 0 < i < n else 1)
         b.mass, b.explicitinertial = mass, True
         b.inertia = (0.4 * mass * rad * rad,) * 3
@@ -161,7 +165,6 @@ def build(spec: mujoco.MjSpec, cfg, place) -> mujoco.MjsBody:
             if i > 0:
                 b.add_site(name=names.point(i - 1, "front"), size=(0.05, 0, 0))
         else:
-            where = name.split("_")[1]
             gname = names.point(i, where)
             b.add_site(name=gname, size=(0.05, 0, 0))
         b.add_geom(name=gname, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=(rad, 0, 0),
