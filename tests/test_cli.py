@@ -23,7 +23,7 @@ BAD = [
     (["--beta", "nan"], "controller.beta", "[0, 10]"),
     (["--duration", "-5"], "sim.duration", "[0.02, 10000]"),
     (["--trunk-mass", "abc"], "body.trunk_mass", "number"),
-    (["--body-model", "mass_points"], "body.model", "rigid, segments"),
+    (["--body-model", "springs"], "body.model", "rigid, segments, mass_points"),
     (["--config", "/nonexistent/cfg.toml"], "--config", "not found"),
 ]
 
@@ -327,6 +327,7 @@ def test_sweep_commands_without_the_extra_say_what_to_install(args, tmp_path):
 
 @pytest.mark.parametrize("args,flag", [
     (("bench", "--scaling", "--repeat", "2"), "--repeat"),
+    (("bench", "--gym", "--body-model", "segments"), "--body-model"),
     (("sweep", "mass", "--dask", "tcp://127.0.0.1:1", "--workers", "2", "--store", "s.db"),
      "--workers"),
     (("reproduce", "--dask", "tcp://127.0.0.1:1", "--workers", "2"), "--workers"),

@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-from .config import VARIANTS, load_toml, resolve
+from .config import BODY_MODELS, VARIANTS, load_toml, resolve
 from .errors import ConfigError, UsageError
 
 EXIT_USAGE = 2
@@ -64,10 +64,11 @@ def add_config_flags(p: argparse.ArgumentParser, *, run_flags: bool = True) -> N
     g.add_argument("--segments", type=str, metavar="N", help="trunk segments, 3-64 (default 12)")
     g.add_argument("--trunk-mass", type=str, metavar="M",
                    help="mass of one trunk segment, 0.01-10 (default 0.3)")
-    g.add_argument("--body-model", type=str, metavar="{rigid,segments}",
+    g.add_argument("--body-model", type=str, metavar="{" + ",".join(BODY_MODELS) + "}",
                    help="how the body's connections become MuJoCo elements: rigid "
-                        "(default) or segments (six-way compliant trunk links, knees and "
-                        "feet); see docs/body-models.md")
+                        "(default), segments (six-way compliant trunk links, knees and "
+                        "feet) or mass_points (every mass point a body, every connection "
+                        "a six-way spring); see docs/body-models.md")
     if run_flags:
         g.add_argument("--variant", type=str, metavar="{A,C,A+C}",
                        help="leg-phase feedback: angle detector (A), contraction detector "
@@ -222,6 +223,9 @@ def cmd_export_mjcf(args) -> int:
 def cmd_bench(args) -> int:
     if args.scaling and args.gym:
         raise UsageError("--gym: cannot be combined with --scaling; choose one")
+    if args.body_model is not None and (args.scaling or args.gym):
+        raise UsageError("--body-model: has no meaning with --scaling or --gym (they time "
+                         "the default body); leave it out")
     if args.scaling and args.repeat is not None:
         raise UsageError("--repeat: has no meaning with --scaling (each body is timed "
                          "once); leave it out")
@@ -258,7 +262,8 @@ def cmd_bench(args) -> int:
                       f"{r['vector_env_ratio']:.3f} (CPU time {r['vector_env_ratio_cpu']:.3f}),"
                       f" distances equal: {r['distances_equal']}")
         return 0
-    result = bench.bench(repeat=args.repeat, duration=duration)
+    models = BODY_MODELS if args.body_model is None else (args.body_model,)
+    result = bench.bench(repeat=args.repeat, duration=duration, models=models)
     print(json.dumps(result, indent=None if args.json else 2) if args.json
           else bench.format_table(result))
     return 0
@@ -378,6 +383,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--duration", type=float, default=None,
                    help="simulated seconds per evaluation (default 100, the paper's; "
                         "with --scaling 20)")
+    b.add_argument("--body-model", default=None, choices=BODY_MODELS, metavar="MODEL",
+                   help="time only this body model (default: every one: "
+                        f"{', '.join(BODY_MODELS)}; not with --scaling or --gym)")
     b.add_argument("--scaling", action="store_true",
                    help="instead: real-time factor against segments (6-48) and leg length")
     b.add_argument("--gym", action="store_true",
