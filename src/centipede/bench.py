@@ -248,3 +248,54 @@ def _row(r: dict) -> str:
             f"  {r['process_throughput_evals_per_s']['1']:6.2f}"
             f"  {r['process_throughput_evals_per_s']['2']:5.2f}"
             f"  {r['process_speedup_2_workers']:5.2f}  {r['nv']:4d} {r['dominant_stage']}")
+
+
+WARP_WORLDS = (1024, 4096, 8192)
+
+
+def warp_bench(*, worlds: tuple[int, ...] = WARP_WORLDS, device: str = "cuda:0",
+               duration: float = 10.0, grid_runs: int = 30720) -> dict:
+    """The MuJoCo Warp backend on ``device``: for each world count, one batch of the
+    default 12-segment walker (seeds 0..W-1) over ``duration`` simulated seconds, timed
+    end to end (upload, graph capture, stepping, readout and summaries) and the stepping
+    loop alone. world-steps/s counts physics steps; 100-s evaluations/s divides by the
+    steps of a 100-s run. ``exp1_full_grid_s`` estimates the full Experiment 1 grid
+    (``grid_runs`` 100-s runs, packed into batches of the largest world count: leg
+    lengths share a batch, see warp_backend.groups) at the largest count's rate."""
+    import mujoco_warp
+    import warp as wp
+
+    from . import warp_backend
+    device = warp_backend.check_device(device)
+    base = resolve(duration=duration)
+    warp_backend.run_batch([base.replace(sim={"duration": 0.1})] * 2, device=device)  # load
+    per_100s = resolve().sim.steps * resolve().substeps
+    rows = {}
+    for w in worlds:
+        cfgs = [base.replace(sim={"seed": s}) for s in range(w)]
+        timings: list = []
+        t0 = time.perf_counter()
+        res = warp_backend.run_batch(cfgs, device=device, timings=timings)
+        wall = time.perf_counter() - t0
+        steps = base.sim.steps * base.substeps
+        loop = sum(t["step_s"] for t in timings)
+        status = [r.summary["status"] for r in res]
+        rows[str(w)] = {
+            "worlds": w, "simulated_s": duration, "wall_s": wall, "step_loop_s": loop,
+            "world_steps_per_s": w * steps / wall,
+            "world_steps_per_s_loop": w * steps / loop,
+            "evals_100s_per_s": w * steps / wall / per_100s,
+            "evals_100s_per_s_loop": w * steps / loop / per_100s,
+            "ok": status.count("ok"), "unstable": status.count("unstable"),
+            "graph": all(t["graph"] for t in timings),
+        }
+    best = rows[str(max(worlds))]
+    dev = wp.get_device(device)
+    return {
+        "backend": "warp", "device": device, "device_name": dev.name,
+        "duration": duration, "worlds": rows,
+        "exp1_full_grid_runs": grid_runs,
+        "exp1_full_grid_s": grid_runs * per_100s / best["world_steps_per_s"],
+        "mujoco": mujoco.__version__, "mujoco_warp": mujoco_warp.__version__,
+        "warp": wp.config.version,
+    }

@@ -219,7 +219,51 @@ def cmd_export_mjcf(args) -> int:
     return 0
 
 
+def _worlds_list(text: str) -> tuple[int, ...]:
+    try:
+        out = tuple(int(x) for x in text.split(",") if x.strip())
+    except ValueError:
+        out = ()
+    if not out or any(not 1 <= w <= 65536 for w in out):
+        raise argparse.ArgumentTypeError(
+            f"must be comma-separated world counts in [1, 65536], got {text!r}")
+    return out
+
+
+def _bench_warp(args) -> int:
+    for flag in ("scaling", "gym"):
+        if getattr(args, flag):
+            raise UsageError(f"--{flag}: cannot be combined with --backend warp")
+    if args.repeat is not None:
+        raise UsageError("--repeat: has no meaning with --backend warp (each world count "
+                         "is timed once); leave it out")
+    duration = 10.0 if args.duration is None else args.duration
+    if not (0.2 <= duration <= 10000):
+        raise ConfigError("--duration", f"must be a number in [0.2, 10000], got {duration}")
+    from . import bench, warp_backend
+    device = warp_backend.check_device(args.device or "cuda:0")
+    result = bench.warp_bench(worlds=args.worlds or bench.WARP_WORLDS, device=device,
+                              duration=duration)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"MuJoCo Warp on {result['device']} ({result['device_name']}), "
+          f"{duration:g} s per world:")
+    for r in result["worlds"].values():
+        print(f"  {r['worlds']:6d} worlds: {r['world_steps_per_s']:12.0f} world-steps/s "
+              f"({r['world_steps_per_s_loop']:.0f} stepping alone), "
+              f"{r['evals_100s_per_s']:8.2f} 100-s evaluations/s, {r['ok']} ok")
+    print(f"  full Exp. 1 grid ({result['exp1_full_grid_runs']} runs): "
+          f"≈ {result['exp1_full_grid_s'] / 60:.1f} min")
+    return 0
+
+
 def cmd_bench(args) -> int:
+    if args.backend == "warp":
+        return _bench_warp(args)
+    for flag in ("device", "worlds"):
+        if getattr(args, flag) is not None:
+            raise UsageError(f"--{flag}: only with --backend warp")
     if args.scaling and args.gym:
         raise UsageError("--gym: cannot be combined with --scaling; choose one")
     if args.scaling and args.repeat is not None:
@@ -384,6 +428,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="instead: the Gymnasium vector env of 8 worlds driven by the paper's "
                         "controller against run_batch for the same 8 runs: throughput ratio, "
                         "the median of --repeat alternated pairs (needs centipede[gym])")
+    b.add_argument("--backend", choices=("cpu", "warp"), default="cpu",
+                   help="warp: instead time the MuJoCo Warp backend (world-steps/s and 100-s "
+                        "evaluations/s per world count; needs centipede[gpu]; default "
+                        "--duration 10)")
+    b.add_argument("--worlds", type=_worlds_list, metavar="N[,N...]",
+                   help="with --backend warp: world counts to time (default 1024,4096,8192)")
+    b.add_argument("--device", metavar="DEV",
+                   help="with --backend warp: cuda, cuda:N or cpu (default cuda:0)")
     b.set_defaults(func=cmd_bench)
 
     from .sweep.cli import register as register_sweeps   # sweep, sweep-status, export, ...

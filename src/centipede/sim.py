@@ -65,6 +65,14 @@ class _Recorder:
         self.size = steps if record == "full" else min(steps, measures.SUMMARY_WINDOW)
         self.buf = np.zeros((self.size, b, n, REC_COLS))
 
+    @classmethod
+    def of(cls, buf: np.ndarray) -> "_Recorder":
+        """A recorder around a filled buffer (T, B, N, REC_COLS), e.g. from the Warp
+        backend's device ring."""
+        rec = cls.__new__(cls)
+        rec.size, rec.buf = buf.shape[0], buf
+        return rec
+
     def timeseries(self, sim: int, last: int, control_dt: float) -> dict[str, np.ndarray]:
         """Steps [0, last) of simulation ``sim`` that were kept, as SPEC arrays."""
         start = max(0, last - self.size)

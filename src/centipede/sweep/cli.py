@@ -105,7 +105,23 @@ def _run_flags(p: argparse.ArgumentParser, *, variants: bool = True) -> None:
     g.add_argument("--duration", type=_duration, metavar="S",
                    help="simulated seconds per run, 0.02-10000 (default 100, the paper's)")
     backend_flags(g)
+    warp_flags(g)
     g.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+
+
+def warp_flags(g) -> None:
+    """--backend, --device and --worlds: step the runs on MuJoCo Warp (checked by
+    _check_backend)."""
+    g.add_argument("--backend", choices=("cpu", "warp"), default="cpu",
+                   help="physics engine: cpu (MuJoCo, the default, bit-identical runs) or "
+                        "warp (MuJoCo Warp: thousands of worlds per batch on a GPU; needs "
+                        "centipede[gpu]; see docs/gpu.md)")
+    g.add_argument("--device", metavar="DEV",
+                   help="with --backend warp: cuda, cuda:N or cpu (Warp's CPU device, "
+                        "slow: for checks) (default cuda:0)")
+    g.add_argument("--worlds", type=_int(1, 65536), metavar="N",
+                   help="with --backend warp: worlds per batch, 1-65536 (default 8192 on "
+                        "a GPU, 32 on the CPU device)")
 
 
 def backend_flags(g) -> None:
@@ -123,6 +139,20 @@ def _check_backend(args) -> None:
     if args.dask and args.workers is not None:
         raise _usage("--workers: has no meaning with --dask (the cluster's workers run the "
                      "chunks); leave one of them out")
+    backend = getattr(args, "backend", "cpu")
+    if backend != "warp":
+        for flag in ("device", "worlds"):
+            if getattr(args, flag, None) is not None:
+                raise _usage(f"--{flag}: only with --backend warp")
+        return
+    for flag, why in (("workers", "one process steps all worlds"),
+                      ("dask", "the worlds run on one device"),
+                      ("chunk", "use --worlds for the batch size")):
+        if getattr(args, flag, None) is not None:
+            raise _usage(f"--{flag}: has no meaning with --backend warp ({why}); leave it "
+                         "out")
+    from .. import warp_backend
+    args.device = warp_backend.check_device(args.device or "cuda:0")
 
 
 def _stop_on_sigterm() -> None:
@@ -148,7 +178,8 @@ def cmd_sweep(args) -> int:
                          trials=args.trials, duration=args.duration, base=base,
                          workers=args.workers, dask=args.dask, chunk=args.chunk,
                          retry_failed=args.retry_failed, progress=not args.quiet,
-                         command=_command())
+                         command=_command(), backend=args.backend, device=args.device,
+                         worlds=args.worlds)
     except OSError as exc:
         if args.dask:
             raise _usage(f"--dask: cannot reach the scheduler at {args.dask}: {exc}") from None
@@ -253,7 +284,8 @@ def cmd_reproduce(args) -> int:
     try:
         path = report.reproduce(out=args.out, grid=args.grid or "medium", store=args.store,
                                 workers=args.workers, dask=args.dask,
-                                duration=args.duration, trials=args.trials, base=base,
+                                backend=args.backend, device=args.device,
+                                worlds=args.worlds, duration=args.duration, trials=args.trials, base=base,
                                 progress=not args.quiet, command=_command())
     except OSError as exc:
         if args.dask:

@@ -41,10 +41,13 @@ HALF_SERIES = ("ipd_mean", "ipd_std", "cpd_mean", "cpd_std")
 
 # --- the worker side ------------------------------------------------------------------
 
-def run_chunk(tasks: Sequence[Mapping[str, Any]]) -> list[dict]:
+def run_chunk(tasks: Sequence[Mapping[str, Any]], *,
+              warp: Mapping[str, Any] | None = None) -> list[dict]:
     """Run tasks ({key, config, record, halves}) in one batch; returns one
     {key, summary, series} per task (summary without its config; series: npz bytes of
-    the halves' per-step IPD/CPD for tasks with halves, else None)."""
+    the halves' per-step IPD/CPD for tasks with halves, else None). warp: run them on
+    the MuJoCo Warp backend instead, with these ``warp_backend.run_batch`` keywords
+    (device, worlds)."""
     _crash_hook([t["key"] for t in tasks])
     from ..config import from_dict
     from ..sim import run_batch
@@ -56,8 +59,13 @@ def run_chunk(tasks: Sequence[Mapping[str, Any]]) -> list[dict]:
             raise RuntimeError(f"run {t['key']}: its stored config resolves to another key "
                                f"({cfg.key()}); was the store written by another version?")
     record = "full" if any(t.get("record") == "full" for t in tasks) else "tail"
+    if warp is None:
+        results = run_batch(cfgs, nthread=1, record=record)
+    else:
+        from .. import warp_backend
+        results = warp_backend.run_batch(cfgs, record=record, **warp)
     out = []
-    for t, res in zip(tasks, run_batch(cfgs, nthread=1, record=record)):
+    for t, res in zip(tasks, results):
         summary = {k: v for k, v in res.summary.items() if k != "config"}
         series = None
         if t.get("halves") and summary["status"] == "ok":
@@ -376,6 +384,59 @@ class DaskPool:
             self.client.close()
 
 
+class WarpPool:
+    """Chunks stepped one at a time in this process on a MuJoCo Warp device (see
+    ``centipede.warp_backend``): each chunk is one batch of up to ``worlds`` worlds that
+    share one device model (``chunks`` packs them so), so a GPU steps thousands of runs
+    together. A chunk that raises is reported like a dead worker's (its runs are retried
+    alone); one world going unstable never fails its chunk."""
+
+    name = "warp"
+    DEFAULT_WORLDS = {"cuda": 8192, "cpu": 32}
+
+    def __init__(self, device: str = "cuda:0", worlds: int | None = None):
+        from .. import warp_backend
+        self.device = warp_backend.check_device(device)
+        self.worlds = worlds or self.DEFAULT_WORLDS["cpu" if self.device == "cpu" else "cuda"]
+        self.workers = 1
+        self._queue: deque = deque()
+
+    def capacity(self) -> int:
+        return 1
+
+    def chunks(self, tasks: list[dict]) -> list[list[dict]]:
+        """Tasks packed into batches of one device model and one record mode, each of at
+        most ``worlds`` runs."""
+        from .. import warp_backend
+        from ..config import from_dict
+        by_record: dict[str, list[dict]] = {}
+        for t in tasks:
+            by_record.setdefault(t["record"], []).append(t)
+        out = []
+        for group in by_record.values():
+            cfgs = [from_dict(t["config"]) for t in group]
+            for idx in warp_backend.groups(cfgs, device=self.device):
+                out += [[group[i] for i in idx[j:j + self.worlds]]
+                        for j in range(0, len(idx), self.worlds)]
+        return out
+
+    def submit(self, cid: int, tasks: list) -> None:
+        self._queue.append((cid, tasks))
+
+    def wait(self, timeout: float) -> list[tuple[int, Outcome]]:
+        if not self._queue:
+            return []
+        cid, tasks = self._queue.popleft()
+        try:
+            res = run_chunk(tasks, warp={"device": self.device, "worlds": self.worlds})
+        except Exception as exc:  # noqa: BLE001 - reported as a failed attempt
+            return [(cid, Outcome(False, error=f"{type(exc).__name__}: {exc}"))]
+        return [(cid, Outcome(True, results=res))]
+
+    def close(self) -> None:
+        self._queue.clear()
+
+
 def default_workers() -> int:
     try:
         return len(os.sched_getaffinity(0))
@@ -383,16 +444,28 @@ def default_workers() -> int:
         return os.cpu_count() or 1
 
 
-def open_pool(*, workers: int | None = None, dask: Any = None):
-    """A backend for ``run(pool=...)``: dask when ``dask`` is given, else local processes."""
+def open_pool(*, workers: int | None = None, dask: Any = None, backend: str = "cpu",
+              device: str | None = None, worlds: int | None = None):
+    """A backend for ``run(pool=...)``: with backend "warp" the MuJoCo Warp backend on
+    ``device`` (default cuda:0) with up to ``worlds`` worlds per batch; else dask when
+    ``dask`` is given, else local processes."""
+    if backend == "warp":
+        return WarpPool(device or "cuda:0", worlds)
+    if backend != "cpu":
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     return DaskPool(dask) if dask is not None else LocalPool(workers or default_workers())
+
+
+BACKENDS = ("cpu", "warp")
 
 
 class SharedPool:
     """A backend opened on first use and shared by several ``run(pool=...)`` calls."""
 
-    def __init__(self, *, workers: int | None = None, dask: Any = None):
-        self.kw = {"workers": workers, "dask": dask}
+    def __init__(self, *, workers: int | None = None, dask: Any = None, backend: str = "cpu",
+                 device: str | None = None, worlds: int | None = None):
+        self.kw = {"workers": workers, "dask": dask, "backend": backend, "device": device,
+                   "worlds": worlds}
         self.pool = None
 
     def get(self):
@@ -459,7 +532,8 @@ def run(experiment: str, *, store: str | Path, grid: str = "quick",
         duration: float | None = None, base: Mapping | None = None,
         workers: int | None = None, dask: Any = None, chunk: int | None = None,
         retry_failed: bool = False, progress: bool = True, command: str | None = None,
-        pool=None) -> SweepResult:
+        pool=None, backend: str = "cpu", device: str | None = None,
+        worlds: int | None = None) -> SweepResult:
     """Run (or resume) an experiment's grid into ``store``; returns what it did.
 
     grid: quick, medium or full; variants, trials, duration, base (a nested config
@@ -467,7 +541,8 @@ def run(experiment: str, *, store: str | Path, grid: str = "quick",
     cores); dask: run on that cluster instead (see DaskPool). chunk: runs per batch
     (default: up to 16, fewer so that every worker gets work). retry_failed: also rerun
     runs that already failed twice. pool: an open backend (``open_pool``) or a
-    ``SharedPool`` to reuse across calls.
+    ``SharedPool`` to reuse across calls. backend "warp": step the runs on MuJoCo Warp
+    ``device`` instead (default cuda:0; see WarpPool), up to ``worlds`` per batch.
     """
     exp = experiments.get(experiment)
     spec = exp.spec(grid, variants=variants, trials=trials, duration=duration, base=base)
@@ -486,11 +561,18 @@ def run(experiment: str, *, store: str | Path, grid: str = "quick",
                      "record": by_key[k].record, "halves": by_key[k].halves}
                  for k, _ in todo}
         bar = _bar(spec.size, before, f"{spec.experiment} ({spec.grid})", progress)
-        computed, failed, backend, used = _compute(
-            st, todo, tasks, experiment=spec.experiment, grid=spec.grid, pool=pool,
-            workers=workers, dask=dask, chunk=chunk, bar=bar, command=command)
+        made = pool is None and backend != "cpu"
+        if made:
+            pool = SharedPool(backend=backend, device=device, worlds=worlds)
+        try:
+            computed, failed, name, used = _compute(
+                st, todo, tasks, experiment=spec.experiment, grid=spec.grid, pool=pool,
+                workers=workers, dask=dask, chunk=chunk, bar=bar, command=command)
+        finally:
+            if made:
+                pool.close()
         return SweepResult(exp.name, grid, Path(store), spec.size, before, computed, failed,
-                           time.perf_counter() - t0, backend, used)
+                           time.perf_counter() - t0, name, used)
 
 
 def run_configs(cfgs: Sequence, *, store: str | Path, workers: int | None = None,
@@ -533,7 +615,8 @@ def _compute(st: Store, todo: list[tuple[str, int]], tasks: Mapping[str, dict], 
         pool = DaskPool(dask)
     want = pool.workers if pool is not None else (workers or default_workers())
     size = chunk or max(1, min(MAX_CHUNK, math.ceil(len(fresh) / (4 * want))))
-    queue = deque(again + _chunks(fresh, size))
+    queue = deque(again + (pool.chunks(fresh) if isinstance(pool, WarpPool)
+                           else _chunks(fresh, size)))
     if pool is None:
         pool = LocalPool(min(want, len(queue)))
     session = st.open_session(experiment, grid, backend=pool.name, workers=pool.workers,

@@ -718,13 +718,15 @@ def write(store, out: str | Path, *, command: str | None = None,
 
 def reproduce(*, out: str | Path = "reproduction", grid: str = "medium",
               store: str | Path | None = None, workers: int | None = None, dask=None,
+              backend: str = "cpu", device: str | None = None, worlds: int | None = None,
               duration: float | None = None, trials: int | None = None,
               base: Mapping | None = None, progress: bool = True,
               command: str | None = None) -> Path:
     """Run all four experiments into one store, draw their figures and write REPORT.md
     into ``out``; returns the report's path. Resumes like ``run``. base: a nested config
     mapping (e.g. ``{"body": {"model": "segments"}}``) under every run, as in ``run``;
-    each experiment's own parameters override it."""
+    each experiment's own parameters override it. backend, device, worlds: as in
+    ``engine.open_pool`` (backend "warp": MuJoCo Warp)."""
     import time
     from . import engine, figures as figs
     t0 = time.perf_counter()
@@ -732,7 +734,8 @@ def reproduce(*, out: str | Path = "reproduction", grid: str = "medium",
     out.mkdir(parents=True, exist_ok=True)
     store = Path(store) if store else out / "store.db"
     computed = 0
-    with engine.SharedPool(workers=workers, dask=dask) as pool:
+    with engine.SharedPool(workers=workers, dask=dask, backend=backend, device=device,
+                           worlds=worlds) as pool:
         for name in EXPERIMENTS:
             computed += engine.run(name, store=store, grid=grid, trials=trials,
                                    duration=duration, base=base, progress=progress,

@@ -1,0 +1,133 @@
+"""Agreement of the MuJoCo Warp backend with the CPU engine on an experiment's grid.
+
+Runs every run of the grid (``--grid``, ``--trials`` seeds 0..N-1, ``--duration``) through
+both engines: the CPU path (``sim.run_batch``, one mujoco.batch per model) and the Warp
+backend (``warp_backend.run_batch`` on ``--device``). Per condition (variant, beta, axis
+value) it compares the most frequent pattern over the seeds and the mean distance, and
+writes the raw per-run results and the per-condition table as JSON to ``--out``
+(default bench/results/warp-agreement-<experiment>.json).
+
+    nice python bench/warp_agreement.py leg-length --grid quick --trials 1 --device cpu
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+import platform
+import time
+from pathlib import Path
+
+import mujoco
+
+from centipede import sim, warp_backend
+from centipede.sweep import experiments
+
+ROOT = Path(__file__).resolve().parent
+
+
+def _cpu(cfgs):
+    """sim.run_batch over batches of one model (the engine's shape rule)."""
+    out = [None] * len(cfgs)
+    groups = collections.defaultdict(list)
+    for i, c in enumerate(cfgs):
+        groups[(c.body, c.scenario, c.physics)].append(i)
+    for idx in groups.values():
+        for i, r in zip(idx, sim.run_batch([cfgs[i] for i in idx], record="tail")):
+            out[i] = r.summary
+    return out
+
+
+def _row(s: dict) -> dict:
+    return {k: s.get(k) for k in ("status", "reason", "pattern", "distance", "simulated")}
+
+
+def _mode(patterns):
+    c = collections.Counter(patterns)
+    if not c:
+        return None
+    best = max(c.values())
+    return sorted(p for p, n in c.items() if n == best)[0]
+
+
+def compare(exp: str, *, grid: str, trials: int | None, duration: float | None,
+            device: str) -> dict:
+    spec = experiments.get(exp).spec(grid, trials=trials, duration=duration)
+    runs = spec.runs()
+    cfgs = [r.config for r in runs]
+    t0 = time.perf_counter()
+    cpu = _cpu(cfgs)
+    t_cpu = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    wrp = [r.summary for r in warp_backend.run_batch(cfgs, device=device)]
+    t_warp = time.perf_counter() - t0
+    conds = collections.defaultdict(list)
+    for r, a, b in zip(runs, cpu, wrp):
+        conds[(r.variant, r.beta, r.value)].append((a, b))
+    table = []
+    for (variant, beta, value), pairs in conds.items():
+        mode_a = _mode([a["pattern"] for a, _ in pairs if a["pattern"]])
+        mode_b = _mode([b["pattern"] for _, b in pairs if b["pattern"]])
+        da = [a["distance"] for a, _ in pairs if a["distance"] is not None]
+        db = [b["distance"] for _, b in pairs if b["distance"] is not None]
+        ma = sum(da) / len(da) if da else None
+        mb = sum(db) / len(db) if db else None
+        rel = abs(mb - ma) / max(abs(ma), 1e-9) if ma is not None and mb is not None else None
+        table.append({"variant": variant, "beta": beta, spec_axis(exp): value,
+                      "cpu_pattern": mode_a, "warp_pattern": mode_b,
+                      "pattern_agrees": mode_a == mode_b,
+                      "cpu_status": [a["status"] for a, _ in pairs],
+                      "warp_status": [b["status"] for _, b in pairs],
+                      "cpu_mean_distance": ma, "warp_mean_distance": mb,
+                      "distance_rel_diff": rel,
+                      "distance_within_10pct": rel is not None and rel <= 0.10})
+    n = len(table)
+    return {
+        "experiment": exp, "grid": grid, "trials": spec.trials, "duration": spec.duration,
+        "device": device, "runs": len(runs), "conditions": n,
+        "pattern_agreement": sum(t["pattern_agrees"] for t in table) / n,
+        "distance_within_10pct": sum(t["distance_within_10pct"] for t in table) / n,
+        "cpu_wall_s": t_cpu, "warp_wall_s": t_warp,
+        "versions": _versions(), "table": table,
+        "raw": [{"key": r.key, "variant": r.variant, "beta": r.beta, "value": r.value,
+                 "seed": r.trial, "cpu": _row(a), "warp": _row(b)}
+                for r, a, b in zip(runs, cpu, wrp)],
+    }
+
+
+def spec_axis(exp: str) -> str:
+    return experiments.get(exp).axis
+
+
+def _versions() -> dict:
+    import mujoco_warp
+    import warp
+    return {"mujoco": mujoco.__version__, "mujoco_warp": mujoco_warp.__version__,
+            "warp": warp.__version__, "python": platform.python_version(),
+            "machine": platform.machine()}
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("experiment", choices=("leg-length", "mass", "climb"))
+    p.add_argument("--grid", default="quick", choices=experiments.GRIDS)
+    p.add_argument("--trials", type=int, help="seeds per condition (default: the grid's)")
+    p.add_argument("--duration", type=float, help="simulated seconds (default 100)")
+    p.add_argument("--device", default="cpu", help="Warp device: cpu, cuda, cuda:N")
+    p.add_argument("--out", help="JSON file (default bench/results/warp-agreement-<exp>.json)")
+    a = p.parse_args()
+    res = compare(a.experiment, grid=a.grid, trials=a.trials, duration=a.duration,
+                  device=a.device)
+    out = Path(a.out) if a.out else ROOT / "results" / f"warp-agreement-{a.experiment}.json"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(res, indent=1) + "\n")
+    print(f"{a.experiment} ({a.grid}, {res['trials']} seed(s), {res['duration']:g} s, "
+          f"{a.device}): pattern agrees in {res['pattern_agreement']:.0%} of "
+          f"{res['conditions']} conditions, mean distance within 10 % in "
+          f"{res['distance_within_10pct']:.0%}; cpu {res['cpu_wall_s']:.0f} s, warp "
+          f"{res['warp_wall_s']:.0f} s -> {out}")
+
+
+if __name__ == "__main__":
+    main()
