@@ -73,6 +73,18 @@ def test_short_runs_agree_with_the_cpu_engine(paired):
     assert np.abs(front_w - front_c).max() < 0.1 * np.abs(front_c).max()
 
 
+def test_the_segments_body_runs():
+    # nothing here is body-specific beyond model.Layout: the segments body (nv 360) steps
+    # as it is; measured at 2 s: distances 6-8 % off the CPU engine's (its step costs
+    # ~5x the rigid one's, on the CPU device too, so this run is short)
+    cs = [resolve({"body": {"model": "segments"}}, duration=1.0, seed=s) for s in range(2)]
+    warp = wb.run_batch(cs, device=DEVICE)
+    cpu = sim.run_batch(cs, record="tail")
+    for a, b in zip(warp, cpu):
+        assert a.summary["status"] == b.summary["status"] == "ok"
+        assert a.summary["distance"] == pytest.approx(b.summary["distance"], rel=0.25)
+
+
 def test_a_world_does_not_depend_on_its_batch_mates():
     # leg lengths 1.5 and 3.0 share one device model (per-world body_pos, geom_size, ...)
     a = _walk(0, duration=1.0, leg_length=1.5)
@@ -143,6 +155,21 @@ def test_an_unstable_world_stops_alone(monkeypatch):
         else:
             assert bad[i].summary["distance"] == pytest.approx(clean[i].summary["distance"],
                                                                rel=1e-3)
+
+
+def test_a_full_contact_buffer_stops_that_world(monkeypatch):
+    monkeypatch.setattr(wb, "_sizes", lambda m: (2, 6))      # 2 contacts, 6 rows a world
+    res = wb.run_batch([_walk(0, duration=1.2)], device=DEVICE)[0]
+    assert res.summary["status"] == "unstable"
+    assert "buffer full" in res.summary["reason"]
+
+
+def test_using_all_solver_iterations_is_not_unstable():
+    # MuJoCo Warp flags a step that used all its iterations in the same overflow mask as
+    # a full buffer; the CPU engine carries on there, and so does this backend
+    cfg = resolve({"physics": {"iterations": 1}}, duration=1.2)
+    res = wb.run_batch([cfg], device=DEVICE)[0]
+    assert res.summary["status"] == sim.run(cfg, record="tail").summary["status"] == "ok"
 
 
 def test_sweep_writes_the_cpu_paths_rows(tmp_path):

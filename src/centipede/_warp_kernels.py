@@ -127,7 +127,7 @@ def control(kbuf: wp.array(dtype=wp.int32), rec_size: int,
 
 @wp.kernel
 def health(kbuf: wp.array(dtype=wp.int32), sens: wp.array2d(dtype=wp.float32),
-           qvel: wp.array2d(dtype=wp.float32), overflow: wp.array(dtype=int),
+           qvel: wp.array2d(dtype=wp.float32), overflow: wp.array(dtype=int), full: int,
            ix: wp.array2d(dtype=wp.int32), pole: wp.array2d(dtype=wp.float64),
            max_speed: float, status: wp.array(dtype=wp.int32),
            stop: wp.array(dtype=wp.int32), head: wp.array2d(dtype=wp.float64),
@@ -140,7 +140,7 @@ def health(kbuf: wp.array(dtype=wp.int32), sens: wp.array2d(dtype=wp.float32),
         return
     n = ix.shape[0]
     why = int(0)
-    if overflow[w] != 0:
+    if (overflow[w] & full) != 0:
         why = 1
     if why == 0:
         for j in range(sens.shape[1]):

@@ -43,6 +43,7 @@ from . import controller, sim
 from .config import RunConfig
 from .errors import UsageError
 
+Result = sim.Result
 INSTALL = "pip install 'centipede[gpu]'"
 DEVICES_HELP = "cpu, cuda or cuda:N"
 # unbatched MuJoCo Warp fields that only sleeping reads (the exported models never enable
@@ -273,9 +274,6 @@ def run_batch(cfgs: Sequence[RunConfig], *, device: str = "cpu", record: str = "
     return out
 
 
-Result = sim.Result
-
-
 def _initial_qpos(cfgs, g) -> np.ndarray:
     by_key = {_model_key(c): m for c, m in zip(g.cfgs, g.models)}
     return np.stack([by_key[_model_key(c)].qpos0 for c in cfgs]).astype(np.float32)
@@ -332,6 +330,16 @@ def _pole_params(cfgs, models) -> np.ndarray:
             pole = sim._Pole(c, m)
             out[w] = (1.0, *pole.origin, *pole.axis, pole.half, pole.limit)
     return out
+
+
+def _buffers_full() -> int:
+    """MuJoCo Warp's overflow bits that mean a buffer was full (contacts or constraints
+    dropped: the CPU engine's CONTACTFULL/CNSTRFULL). Not the solver's ITERATIONS and
+    LS_ITERATIONS bits, which it sets when a step used all its iterations: the CPU engine
+    carries on there too."""
+    import mujoco_warp as mjw
+    return int(sum(int(b) for b in mjw.OverflowType
+                   if b.name not in ("ITERATIONS", "LS_ITERATIONS")))
 
 
 def _sizes(mjm: mujoco.MjModel) -> tuple[int, int]:
@@ -400,7 +408,8 @@ def _run(cfgs, g, device, record, graph, timings) -> list[Result]:
                 mjw.step(mm, dd)
             if check:
                 wp.launch(k["health"], dim=b, inputs=[
-                    arr["k"], dd.sensordata, dd.qvel, dd.overflow, arr["ix"], arr["pole"],
+                    arr["k"], dd.sensordata, dd.qvel, dd.overflow, _buffers_full(), arr["ix"],
+                    arr["pole"],
                     float(sim.MAX_SPEED), arr["status"], arr["stop"], arr["head"],
                     arr["reset"]])
                 mjw.reset_data(mm, dd, reset=arr["reset"])
