@@ -7,13 +7,17 @@ value) it compares the most frequent pattern over the seeds and the mean distanc
 writes the raw per-run results and the per-condition table as JSON to ``--out``
 (default bench/results/warp-agreement-<experiment>.json).
 
-    nice python bench/warp_agreement.py leg-length --grid quick --trials 1 --device cpu
+    nice python bench/warp_agreement.py leg-length --grid quick --trials 2 --device cpu
+
+``--cpu-baseline`` instead compares the CPU engine with itself on the next seeds, the
+agreement that seed-to-seed variation alone allows with this many seeds.
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import dataclasses
 import json
 import platform
 import time
@@ -62,26 +66,7 @@ def compare(exp: str, *, grid: str, trials: int | None, duration: float | None,
     t0 = time.perf_counter()
     wrp = [r.summary for r in warp_backend.run_batch(cfgs, device=device)]
     t_warp = time.perf_counter() - t0
-    conds = collections.defaultdict(list)
-    for r, a, b in zip(runs, cpu, wrp):
-        conds[(r.variant, r.beta, r.value)].append((a, b))
-    table = []
-    for (variant, beta, value), pairs in conds.items():
-        mode_a = _mode([a["pattern"] for a, _ in pairs if a["pattern"]])
-        mode_b = _mode([b["pattern"] for _, b in pairs if b["pattern"]])
-        da = [a["distance"] for a, _ in pairs if a["distance"] is not None]
-        db = [b["distance"] for _, b in pairs if b["distance"] is not None]
-        ma = sum(da) / len(da) if da else None
-        mb = sum(db) / len(db) if db else None
-        rel = abs(mb - ma) / max(abs(ma), 1e-9) if ma is not None and mb is not None else None
-        table.append({"variant": variant, "beta": beta, spec_axis(exp): value,
-                      "cpu_pattern": mode_a, "warp_pattern": mode_b,
-                      "pattern_agrees": mode_a == mode_b,
-                      "cpu_status": [a["status"] for a, _ in pairs],
-                      "warp_status": [b["status"] for _, b in pairs],
-                      "cpu_mean_distance": ma, "warp_mean_distance": mb,
-                      "distance_rel_diff": rel,
-                      "distance_within_10pct": rel is not None and rel <= 0.10})
+    table = _table(exp, runs, cpu, wrp, ("cpu", "warp"))
     n = len(table)
     return {
         "experiment": exp, "grid": grid, "trials": spec.trials, "duration": spec.duration,
@@ -93,6 +78,55 @@ def compare(exp: str, *, grid: str, trials: int | None, duration: float | None,
         "raw": [{"key": r.key, "variant": r.variant, "beta": r.beta, "value": r.value,
                  "seed": r.trial, "cpu": _row(a), "warp": _row(b)}
                 for r, a, b in zip(runs, cpu, wrp)],
+    }
+
+
+def _table(exp, runs, first, second, names) -> list[dict]:
+    """Per condition (variant, beta, axis value) over its seeds: each side's most frequent
+    pattern and mean distance (over its runs that have one), and whether they agree."""
+    x, y = names
+    conds = collections.defaultdict(list)
+    for r, a, b in zip(runs, first, second):
+        conds[(r.variant, r.beta, r.value)].append((a, b))
+    table = []
+    for (variant, beta, value), pairs in conds.items():
+        mode_a = _mode([a["pattern"] for a, _ in pairs if a["pattern"]])
+        mode_b = _mode([b["pattern"] for _, b in pairs if b["pattern"]])
+        da = [a["distance"] for a, _ in pairs if a["distance"] is not None]
+        db = [b["distance"] for _, b in pairs if b["distance"] is not None]
+        ma = sum(da) / len(da) if da else None
+        mb = sum(db) / len(db) if db else None
+        rel = abs(mb - ma) / max(abs(ma), 1e-9) if ma is not None and mb is not None else None
+        table.append({"variant": variant, "beta": beta, spec_axis(exp): value,
+                      f"{x}_pattern": mode_a, f"{y}_pattern": mode_b,
+                      "pattern_agrees": mode_a == mode_b,
+                      f"{x}_status": [a["status"] for a, _ in pairs],
+                      f"{y}_status": [b["status"] for _, b in pairs],
+                      f"{x}_mean_distance": ma, f"{y}_mean_distance": mb,
+                      "distance_rel_diff": rel,
+                      "distance_within_10pct": rel is not None and rel <= 0.10})
+    return table
+
+
+def baseline(exp: str, *, grid: str, trials: int | None, duration: float | None) -> dict:
+    """The CPU engine against itself on other seeds: seeds 0..T-1 against T..2T-1 per
+    condition, the agreement that seed-to-seed variation alone allows."""
+    spec = experiments.get(exp).spec(grid, trials=trials, duration=duration)
+    runs = spec.runs()
+    other = dataclasses.replace(spec, trials=2 * spec.trials).runs()[len(runs):]
+    t0 = time.perf_counter()
+    first = _cpu([r.config for r in runs])
+    second = _cpu([r.config for r in other])
+    table = _table(exp, runs, first, second, ("seeds_a", "seeds_b"))
+    n = len(table)
+    return {
+        "experiment": exp, "grid": grid, "trials": spec.trials, "duration": spec.duration,
+        "seeds_a": list(range(spec.trials)), "seeds_b": list(range(spec.trials,
+                                                                    2 * spec.trials)),
+        "conditions": n, "cpu_wall_s": time.perf_counter() - t0,
+        "pattern_agreement": sum(t["pattern_agrees"] for t in table) / n,
+        "distance_within_10pct": sum(t["distance_within_10pct"] for t in table) / n,
+        "versions": {"mujoco": mujoco.__version__}, "table": table,
     }
 
 
@@ -116,7 +150,19 @@ def main() -> None:
     p.add_argument("--duration", type=float, help="simulated seconds (default 100)")
     p.add_argument("--device", default="cpu", help="Warp device: cpu, cuda, cuda:N")
     p.add_argument("--out", help="JSON file (default bench/results/warp-agreement-<exp>.json)")
+    p.add_argument("--cpu-baseline", action="store_true",
+                   help="instead: the CPU engine against itself on the next seeds (seeds "
+                        "0..T-1 against T..2T-1), to bench/results/cpu-seed-agreement-<exp>.json")
     a = p.parse_args()
+    if a.cpu_baseline:
+        res = baseline(a.experiment, grid=a.grid, trials=a.trials, duration=a.duration)
+        out = Path(a.out) if a.out else (ROOT / "results" /
+                                         f"cpu-seed-agreement-{a.experiment}.json")
+        out.write_text(json.dumps(res, indent=1) + "\n")
+        print(f"{a.experiment} CPU seeds {res['seeds_a']} vs {res['seeds_b']}: pattern agrees "
+              f"in {res['pattern_agreement']:.0%} of {res['conditions']} conditions, mean "
+              f"distance within 10 % in {res['distance_within_10pct']:.0%} -> {out}")
+        return
     res = compare(a.experiment, grid=a.grid, trials=a.trials, duration=a.duration,
                   device=a.device)
     out = Path(a.out) if a.out else ROOT / "results" / f"warp-agreement-{a.experiment}.json"
