@@ -130,6 +130,44 @@ def baseline(exp: str, *, grid: str, trials: int | None, duration: float | None)
     }
 
 
+def _stats(res: dict, first: str, second: str) -> dict:
+    t = res["table"]
+    rel = sorted(r["distance_rel_diff"] for r in t if r["distance_rel_diff"] is not None)
+    stops = {}
+    for side in (first, second):
+        flat = [s for r in t for s in r[f"{side}_status"]]
+        stops[side] = {k: flat.count(k) for k in ("ok", "fell", "unstable")}
+    return {"pattern": res["pattern_agreement"], "within10": res["distance_within_10pct"],
+            "median_rel": rel[len(rel) // 2] if rel else None, "stops": stops,
+            "n": res["conditions"], "trials": res["trials"], "duration": res["duration"]}
+
+
+def report(exp: str) -> str:
+    """Markdown rows: Warp against CPU, and CPU against CPU on other seeds."""
+    res = ROOT / "results"
+    rows = []
+    for name, first, second, label in (
+            (f"warp-agreement-{exp}.json", "cpu", "warp", "Warp (CPU device) vs CPU"),
+            (f"cpu-seed-agreement-{exp}.json", "seeds_a", "seeds_b", "")):
+        path = res / name
+        if not path.is_file():
+            continue
+        data = json.loads(path.read_text())
+        if "seeds_a" in data:
+            a, b = data["seeds_a"], data["seeds_b"]
+            label = f"CPU seeds {a[0]}-{a[-1]} vs CPU seeds {b[0]}-{b[-1]}"
+        s = _stats(data, first, second)
+        st = " / ".join(f"{s['stops'][k]['ok']} ok, {s['stops'][k]['fell']} fell, "
+                        f"{s['stops'][k]['unstable']} unstable" for k in (first, second))
+        rows.append(f"| {exp} | {label} | {s['n']} × {s['trials']} seeds, {s['duration']:g} s "
+                    f"| {s['pattern']:.0%} | {s['within10']:.0%} | {s['median_rel']:.1%} "
+                    f"| {st} |")
+    head = ("| experiment | comparison | conditions | most frequent pattern agrees | mean "
+            "distance within 10 % | median distance difference | runs (first / second) |\n"
+            "|---|---|---|---|---|---|---|")
+    return "\n".join([head, *rows])
+
+
 def spec_axis(exp: str) -> str:
     return experiments.get(exp).axis
 
@@ -153,7 +191,13 @@ def main() -> None:
     p.add_argument("--cpu-baseline", action="store_true",
                    help="instead: the CPU engine against itself on the next seeds (seeds "
                         "0..T-1 against T..2T-1), to bench/results/cpu-seed-agreement-<exp>.json")
+    p.add_argument("--report", action="store_true",
+                   help="instead: print the markdown table of docs/gpu.md from the JSON "
+                        "results of both comparisons in bench/results")
     a = p.parse_args()
+    if a.report:
+        print(report(a.experiment))
+        return
     if a.cpu_baseline:
         res = baseline(a.experiment, grid=a.grid, trials=a.trials, duration=a.duration)
         out = Path(a.out) if a.out else (ROOT / "results" /
