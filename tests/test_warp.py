@@ -44,7 +44,7 @@ def paired():
     """The default walker, seeds 0-3, and the bench's vertical climb, seeds 1-2, for 5 s
     on both engines: (cfgs, warp results, cpu results)."""
     cfgs = [_walk(s) for s in range(4)] + [_walk(s, **CLIMB) for s in (1, 2)]
-    warp = wb.run_batch(cfgs, device=DEVICE)
+    warp = sim.run_batch(cfgs, record="tail", backend="warp", device=DEVICE)
     cpu = sim.run_batch(cfgs[:4], record="tail") + sim.run_batch(cfgs[4:], record="tail")
     return cfgs, warp, cpu
 

@@ -260,9 +260,14 @@ def run(cfg: RunConfig, *, record: str = "full", frame_rate: float | None = None
 
 
 def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1, record: str = "full",
-              frame_rate: float | None = None,
-              record_controls: bool = False) -> list[Result]:
+              frame_rate: float | None = None, record_controls: bool = False,
+              backend: str = "cpu", device: str = "cuda:0",
+              worlds: int | None = None) -> list[Result]:
     """Simulate many evaluations together on ``nthread`` native threads.
+
+    backend "warp": on MuJoCo Warp ``device`` instead (cuda, cuda:N or cpu; at most
+    ``worlds`` worlds per batch), see ``centipede.warp_backend.run_batch``; it takes
+    neither frame_rate nor record_controls, and nthread has no meaning there.
 
     record: "full" keeps every control step, "tail" only the last 200 (enough for the
     summary). frame_rate: if given, also keep the state at that many frames per
@@ -270,10 +275,18 @@ def run_batch(cfgs: Sequence[RunConfig], *, nthread: int = 1, record: str = "ful
     ctrl of every step (Result.controls), to replay a run open-loop (``bench``).
     Each simulation stops early when it goes unstable (status "unstable" with a reason)
     or, climbing, when it falls off the pole (status "fell" with the time); the others
-    run on. A simulation's result does not depend on its batch or the thread count.
+    run on. On the CPU engine a simulation's result does not depend on its batch or the
+    thread count (on warp it does at float32 rounding: docs/gpu.md).
     """
     if record not in RECORD_CHOICES:
         raise ValueError(f"record must be one of {RECORD_CHOICES}")
+    if backend == "warp":
+        if frame_rate or record_controls:
+            raise ValueError("the warp backend keeps neither frames nor controls")
+        from . import warp_backend
+        return warp_backend.run_batch(cfgs, device=device, record=record, worlds=worlds)
+    if backend != "cpu":
+        raise ValueError(f"backend must be cpu or warp, got {backend!r}")
     with _quiet_mujoco():
         return _run_batch(list(cfgs), nthread, record, frame_rate, record_controls)
 
