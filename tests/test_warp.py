@@ -73,16 +73,24 @@ def test_short_runs_agree_with_the_cpu_engine(paired):
     assert np.abs(front_w - front_c).max() < 0.1 * np.abs(front_c).max()
 
 
-def test_the_segments_body_runs():
-    # nothing here is body-specific beyond model.Layout: the segments body (nv 360) steps
-    # as it is; measured at 2 s: distances 6-8 % off the CPU engine's (its step costs
-    # ~5x the rigid one's, on the CPU device too, so this run is short)
-    cs = [resolve({"body": {"model": "segments"}}, duration=1.0, seed=s) for s in range(2)]
+@pytest.mark.parametrize("body", ["segments", "mass_points"])
+def test_the_compliant_bodies_run(body):
+    # nothing here is body-specific beyond model.Layout (its indices and drive_mix): the
+    # segments body (nv 360) and the mass_points body (nv 654, the muscles on each side's
+    # own link) step as they are; measured at 2 s (segments) and 1 s (mass_points):
+    # distances 2-8 % off the CPU engine's. Their steps cost 5-20x the rigid one's, on
+    # the CPU device too, so these runs are short. The muscles' lengths after 1 s agree
+    # to well within a contraction (a drive mixed wrongly moves them by ~0.1).
+    cs = [resolve({"body": {"model": body}}, duration=1.0, seed=s) for s in range(2)]
     warp = wb.run_batch(cs, device=DEVICE)
     cpu = sim.run_batch(cs, record="tail")
     for a, b in zip(warp, cpu):
         assert a.summary["status"] == b.summary["status"] == "ok"
         assert a.summary["distance"] == pytest.approx(b.summary["distance"], rel=0.25)
+        for side in ("left", "right"):
+            lw = a.timeseries[f"actuator_length_{side}"][-1]
+            lc = b.timeseries[f"actuator_length_{side}"][-1]
+            assert np.abs(lw - lc).max() < 0.03, (side, lw, lc)
 
 
 def test_a_world_does_not_depend_on_its_batch_mates():

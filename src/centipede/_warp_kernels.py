@@ -20,6 +20,7 @@ IX_FOOT, IX_LEN, IX_FRONT, IX_BACK = (wp.constant(sim.IX_FOOT), wp.constant(sim.
 IX_SLIDE, IX_YAW, IX_SIGN = (wp.constant(sim.IX_SLIDE), wp.constant(sim.IX_YAW),
                              wp.constant(sim.IX_SIGN))
 IX_HIP, IX_KNEE = wp.constant(sim.IX_HIP), wp.constant(sim.IX_KNEE)
+GEO_MIX = wp.constant(sim.GEO_MIX)
 REC_THETA, REC_FRONT, REC_BACK = (wp.constant(sim.REC_THETA), wp.constant(sim.REC_FRONT),
                                   wp.constant(sim.REC_BACK))
 REC_FORCE, REC_LENGTH = wp.constant(sim.REC_FORCE), wp.constant(sim.REC_LENGTH)
@@ -86,10 +87,15 @@ def control(kbuf: wp.array(dtype=wp.int32), rec_size: int,
                 if s == 0:
                     muscle_l = m
                 else:
+                    # sim.actuate: the two drives mixed as the layout's drive_mix says
                     sign = f64(ix[j, IX_SIGN])
-                    ctrl[w, ix[j, IX_SLIDE]] = wp.float32(
-                        sign * (f64(0.5) * (muscle_l + m) - pitch))
-                    ctrl[w, ix[j, IX_YAW]] = wp.float32(sign * (m - muscle_l) / width)
+                    for d in range(2):
+                        g = GEO_MIX + 4 * d
+                        v = sign * (geo[w, g] * muscle_l + geo[w, g + 1] * m
+                                    + geo[w, g + 2] * pitch)
+                        if geo[w, g + 3] != f64(0.0):
+                            v = v / width
+                        ctrl[w, ix[j, IX_SLIDE + d]] = wp.float32(v)
         for d in range(3):
             rec[row, w, i, REC_FRONT + d] = sens[w, ix[i, IX_FRONT + d]]
             rec[row, w, i, REC_BACK + d] = sens[w, ix[i, IX_BACK + d]]
