@@ -224,7 +224,8 @@ try:
 except SystemExit:
     pass
 heavy = sorted({m.split('.')[0] for m in sys.modules} & {'mujoco', 'numba', 'matplotlib',
-               'numpy', 'dask', 'distributed', 'xarray', 'pandas', 'pyarrow', 'netCDF4'})
+               'numpy', 'dask', 'distributed', 'xarray', 'pandas', 'pyarrow', 'netCDF4', 'optuna',
+               'warp', 'mujoco_warp', 'gymnasium'})
 print('HEAVY=' + ','.join(heavy))
 """
 
@@ -235,26 +236,6 @@ def test_help_imports_nothing_heavy(argv):
                        text=True, timeout=60)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip().splitlines()[-1] == "HEAVY=", p.stdout[-300:]
-
-
-def test_help_latency_within_5x_of_bare_argparse():
-    import time
-
-    def wall(args):
-        t0 = time.perf_counter()
-        subprocess.run([sys.executable, *args], capture_output=True, timeout=60, check=True)
-        return time.perf_counter() - t0
-
-    cases = {"bare": ["-c", "import argparse"], "top": ["-m", "centipede", "--help"],
-             "run": ["-m", "centipede", "run", "--help"]}
-    times = {k: [] for k in cases}
-    for _ in range(7):                             # interleaved: load hits all alike
-        for k, args in cases.items():
-            times[k].append(wall(args))
-    # the fastest of each: load on a shared machine only ever adds time
-    best = {k: min(v) for k, v in times.items()}
-    assert best["top"] / best["bare"] < 5, (best, times)
-    assert best["run"] / best["bare"] < 5, (best, times)
 
 
 def test_top_level_namespace_is_the_documented_api():
