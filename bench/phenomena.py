@@ -18,25 +18,25 @@ from collections import Counter
 import mujoco
 import numpy as np
 
-from centipede import load_toml, resolve, sim
+from centipede import load_toml, measures, resolve, sim
 
-# (name, flat overrides, accepted patterns) -- the walking conditions of tests/test_phenomena.py
+# (name, flat overrides, what makes a run a hit: a measures.shows rule) -- the walking
+# conditions of tests/test_phenomena.py
 CONDITIONS = [
-    ("A b2 L3 retrograde", dict(variant="A", beta=2.0, leg_length=3.0), ("retrograde",)),
-    ("A b0 L6 direct", dict(variant="A", beta=0.0, leg_length=6.0), ("direct",)),
+    ("A b2 L3 retrograde", dict(variant="A", beta=2.0, leg_length=3.0), "pattern:retrograde"),
+    ("A b0 L6 direct", dict(variant="A", beta=0.0, leg_length=6.0), "pattern:direct"),
     ("C b2 L3 in-phase", dict(variant="C", beta=2.0, leg_length=3.0),
-     ("in_phase", "peristaltic")),
+     "pattern:in_phase|peristaltic"),
     ("A+C b3 L8 in-phase", dict(variant="A+C", beta=3.0, leg_length=8.0),
-     ("in_phase", "peristaltic")),
+     "pattern:in_phase|peristaltic"),
     ("A+C b2.5 L1.5 retrograde", dict(variant="A+C", beta=2.5, leg_length=1.5),
-     ("retrograde",)),
+     "pattern:retrograde"),
 ]
-# the climbing ones (vertical pole, leg 1.5), with what makes a run a hit: a pattern,
-# "climb>=X" (held on and climbed at least X) or "climb<X" (held on, climbed less than X)
+# the climbing ones (vertical pole, leg 1.5)
 POLE = dict(scenario="climb", incline=90.0, leg_length=1.5)
 CLIMBING = [
     ("climb A+C b2.5 in-phase", dict(POLE, variant="A+C", beta=2.5),
-     ("in_phase", "peristaltic")),
+     "pattern:in_phase|peristaltic"),
     ("climb C b2.5 >= 3", dict(POLE, variant="C", beta=2.5), "climb>=3"),
     ("climb A b2.5", dict(POLE, variant="A", beta=2.5), "held"),
     ("climb A b0 < 1", dict(POLE, variant="A", beta=0.0), "climb<1"),
@@ -46,17 +46,6 @@ CLIMBING = [
 SETS = {"walk": CONDITIONS, "climb": CLIMBING, "all": CONDITIONS + CLIMBING}
 
 
-def is_hit(ok, s: dict) -> bool:
-    """Whether run summary ``s`` shows the phenomenon (see CLIMBING for the rules)."""
-    if isinstance(ok, tuple):
-        return s["status"] == "ok" and str(s["pattern"]).startswith(ok)
-    if ok == "held":
-        return s["status"] == "ok"
-    if ok.startswith("climb>="):
-        return s["status"] == "ok" and s["distance"] >= float(ok[7:])
-    if ok.startswith("climb<"):
-        return s["status"] == "ok" and s["distance"] < float(ok[6:])
-    raise ValueError(ok)
 PERTURBATIONS = ("nominal", "solver x2, tol /10", "timestep / 2")
 
 
@@ -77,7 +66,7 @@ def count(base: dict, seeds: int, conditions=CONDITIONS, nthread: int = 2) -> li
         cfgs = [resolve(base, seed=s, **over) for s in range(seeds)]
         runs = [r.summary for r in sim.run_batch(cfgs, nthread=nthread, record="tail")]
         pats = [s["pattern"] or s["status"] for s in runs]
-        rows.append({"condition": name, "hits": sum(is_hit(ok, s) for s in runs),
+        rows.append({"condition": name, "hits": sum(measures.shows(ok, s) for s in runs),
                      "seeds": seeds, "patterns": dict(Counter(pats)),
                      # unstable runs have no distance: 0, as the scorecard counts them
                      "distance": round(float(np.mean([s["distance"] or 0.0

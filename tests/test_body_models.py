@@ -56,32 +56,19 @@ def _static(m, d, pairs, steps=600, until=0.0):
     assert np.abs(d.qvel).max() < (1e-7 if not until else 1e-5)
 
 
-def _relative(m, d, parent, child):
-    """Child's pose in the parent's frame: (position (3), rotation vector (3))."""
-    rp = d.xmat[parent].reshape(3, 3)
-    pos = rp.T @ (d.xpos[child] - d.xpos[parent])
-    q, qp = np.zeros(4), np.zeros(4)
-    mujoco.mju_mat2Quat(qp, d.xmat[parent])
-    mujoco.mju_negQuat(qp, qp)
-    mujoco.mju_mulQuat(q, qp, d.xquat[child])
-    rv = np.zeros(3)
-    mujoco.mju_quat2Vel(rv, q, 1.0)
-    return pos, rv
-
-
 def _measure(m, parent, child, anchor_local, direction, rotational, size, steps=600,
              until=0.0):
     """Stiffness of the parent-child connection along one world direction: an equal and
     opposite force (torque) pair at the anchor, the static relative deflection."""
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
-    pos0, rot0 = _relative(m, d, parent, child)
+    pos0, rot0 = points.relative_pose(d, parent, child)
     rc = d.xmat[child].reshape(3, 3)
     at = d.xpos[child] + rc @ anchor_local
     e = np.asarray(direction, float)
     f, t = (np.zeros(3), size * e) if rotational else (size * e, np.zeros(3))
     _static(m, d, [(child, f, t, at), (parent, -f, -t, at)], steps, until)
-    pos, rot = _relative(m, d, parent, child)
+    pos, rot = points.relative_pose(d, parent, child)
     rp = d.xmat[parent].reshape(3, 3)
     e_local = rp.T @ e
     if rotational:

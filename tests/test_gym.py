@@ -192,8 +192,9 @@ def test_random_policy_runs_and_reports():
     assert info["summary"]["status"] in ("ok", "unstable")
 
 
-def test_distance_reward_sums_to_the_distance():
-    env = gym.make(WALK, duration=2.0, reward="distance")
+def _paper_episode(**kw):
+    """The paper's controller for one 2-s episode, seed 0: (summed reward, last info)."""
+    env = gym.make(WALK, duration=2.0, **kw)
     policy = cg.PaperController(env)
     obs, _ = env.reset(seed=0)
     policy.reset(seed=0)
@@ -202,19 +203,14 @@ def test_distance_reward_sums_to_the_distance():
         obs, reward, terminated, truncated, info = env.step(policy(obs))
         total += reward
         if terminated or truncated:
-            break
+            return total, info
+
+
+def test_distance_reward_sums_to_the_distance():
+    total, info = _paper_episode(reward="distance")
     assert total == pytest.approx(info["distance"], rel=1e-9)
     # "progress" (along the heading) of the same episode: about the distance walked
-    env = gym.make(WALK, duration=2.0)
-    policy = cg.PaperController(env)
-    obs, _ = env.reset(seed=0)
-    policy.reset(seed=0)
-    progress = 0.0
-    while True:
-        obs, reward, terminated, truncated, info = env.step(policy(obs))
-        progress += reward
-        if terminated or truncated:
-            break
+    progress, info = _paper_episode()
     assert 0.5 * info["distance"] < progress < 1.5 * info["distance"]
 
 

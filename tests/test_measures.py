@@ -78,3 +78,15 @@ def test_feet_in_contact_counts_positive_forces_over_the_window():
     ts.update(foot_force_left=left, foot_force_right=right)
     assert measures.feet_in_contact(ts).shape == (T,)
     assert measures.summarize(ts)["feet_in_contact"] == pytest.approx(3 / 24)
+
+
+def test_phenomenon_rules():
+    from centipede.measures import shows
+    ok = {"status": "ok", "pattern": "retrograde_high", "distance": 3.5}
+    fell = {"status": "fell", "pattern": None, "distance": 0.2}
+    assert shows("pattern:in_phase|retrograde", ok) and not shows("pattern:direct", ok)
+    assert not shows("pattern:retrograde", fell)
+    assert shows("climb>=3", ok) and not shows("climb<1", ok)
+    assert shows("held", ok) and not shows("held", fell) and not shows("climb<1", fell)
+    with pytest.raises(ValueError, match="rule"):
+        shows("fast", ok)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from centipede import config, sim
+from centipede import config, measures, sim
 
 HERE = Path(__file__).resolve().parent
 CONFIG = HERE / "body_scorecard.toml"
@@ -38,16 +38,7 @@ def _cfg(spec: dict, variant: str, cond: str, seed: int) -> config.RunConfig:
     return config.resolve(base, **flat)
 
 
-def hit(rule: str, s: dict) -> bool:
-    if rule.startswith("pattern:"):
-        return bool(s["pattern"]) and s["pattern"].startswith(tuple(rule[8:].split("|")))
-    if rule.startswith("climb>="):
-        return s["status"] == "ok" and s["distance"] >= float(rule[7:])
-    if rule == "held":
-        return s["status"] == "ok"
-    if rule.startswith("climb<"):
-        return s["status"] == "ok" and s["distance"] < float(rule[6:])
-    raise ValueError(f"unknown hit rule {rule!r}")
+hit = measures.shows
 
 
 def feet_in_contact(ts: dict) -> float | None:

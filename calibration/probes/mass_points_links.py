@@ -48,24 +48,12 @@ def isolate(m: mujoco.MjModel, keep_joints=(), keep_weld=None, keep_actuators=()
     return m
 
 
-def relative(d, parent, child):
-    rp = d.xmat[parent].reshape(3, 3)
-    pos = rp.T @ (d.xpos[child] - d.xpos[parent])
-    q, qp = np.zeros(4), np.zeros(4)
-    mujoco.mju_mat2Quat(qp, d.xmat[parent])
-    mujoco.mju_negQuat(qp, qp)
-    mujoco.mju_mulQuat(q, qp, d.xquat[child])
-    rv = np.zeros(3)
-    mujoco.mju_quat2Vel(rv, q, 1.0)
-    return pos, rv
-
-
 def stiffness(m, parent, child, axis, rotational, size, steps=3000, tol=1e-9):
     """size / static deflection of child relative to parent under a force (torque) pair
     at the child's origin along world ``axis``."""
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
-    pos0, rot0 = relative(d, parent, child)
+    pos0, rot0 = points.relative_pose(d, parent, child)
     e = np.asarray(axis, float)
     for _ in range(steps):
         d.xfrc_applied[:] = 0
@@ -78,7 +66,7 @@ def stiffness(m, parent, child, axis, rotational, size, steps=3000, tol=1e-9):
         mujoco.mj_step(m, d)
         if np.abs(d.qvel).max() < tol:
             break
-    pos, rot = relative(d, parent, child)
+    pos, rot = points.relative_pose(d, parent, child)
     e_local = d.xmat[parent].reshape(3, 3).T @ e
     defl = np.dot(rot - rot0, e_local) if rotational else np.dot(pos - pos0, e_local)
     return size / defl, float(np.abs(d.qvel).max())

@@ -119,3 +119,20 @@ def displacement(head_start: np.ndarray, head_end: np.ndarray, *, climbing: bool
         u = up_slope(incline_deg)
         return float(d[0] * u[0] + d[2] * u[2]), height
     return float(np.linalg.norm(d)), height
+
+
+def shows(rule: str, summary: dict) -> bool:
+    """Whether a run (its summary) shows a phenomenon given as a rule:
+    "pattern:<prefix>[|<prefix>]" (its gait starts with one of them), "held" (did not
+    fall or go unstable), "climb>=X" (held on and climbed at least X) or "climb<X" (held
+    on, climbed less than X). The scorecard and bench/phenomena.py count hits with it."""
+    s = summary
+    if rule.startswith("pattern:"):
+        return bool(s["pattern"]) and s["pattern"].startswith(tuple(rule[8:].split("|")))
+    if rule.startswith("climb>="):
+        return s["status"] == "ok" and s["distance"] >= float(rule[7:])
+    if rule == "held":
+        return s["status"] == "ok"
+    if rule.startswith("climb<"):
+        return s["status"] == "ok" and s["distance"] < float(rule[6:])
+    raise ValueError(f"unknown phenomenon rule {rule!r}")

@@ -259,10 +259,14 @@ def parse_space(data: Mapping[str, Any], *, path: str = "") -> Space:
     return Space(params, fixed, tuple(enqueue), path)
 
 
+def read_toml(path: str | Path, flag: str) -> dict:
+    """A space or targets file's tables; an unreadable file is an error of ``flag``."""
+    try:
+        return load_toml(path)
+    except ConfigError as exc:
+        raise ConfigError(flag, str(exc).split(": ", 1)[1]) from None
+
+
 def load_space(path: str | Path) -> Space:
     """Read and validate a space file."""
-    try:
-        data = load_toml(path)
-    except ConfigError as exc:
-        raise ConfigError("--space", str(exc).split(": ", 1)[1]) from None
-    return parse_space(data, path=str(path))
+    return parse_space(read_toml(path, "--space"), path=str(path))

@@ -37,8 +37,8 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from ..classify import PATTERNS
-from ..config import FLAT, ConfigError, load_toml
-from .space import _check_values, check_keys, field_default, flatten
+from ..config import FLAT, ConfigError
+from .space import _check_values, check_keys, field_default, flatten, read_toml
 
 TOP_KEYS = ("objective", "grid", "target")
 OBJECTIVE_KEYS = ("seeds", "duration", "perturbations", "nominal_weight")
@@ -339,8 +339,4 @@ def parse_targets(data: Mapping[str, Any], *, path: str = "") -> Targets:
 
 def load_targets(path: str | Path) -> Targets:
     """Read and validate a targets file."""
-    try:
-        data = load_toml(path)
-    except ConfigError as exc:
-        raise ConfigError("--targets", str(exc).split(": ", 1)[1]) from None
-    return parse_targets(data, path=str(path))
+    return parse_targets(read_toml(path, "--targets"), path=str(path))

@@ -235,6 +235,20 @@ def muscle_tendons(spec, cfg) -> None:
             t.wrap_site(names.point(k + 1, side))
 
 
+def relative_pose(data: mujoco.MjData, parent: int, child: int) -> tuple[np.ndarray, np.ndarray]:
+    """Body ``child``'s pose in body ``parent``'s frame: (position (3), rotation vector
+    (3)); what a connection's static deflection is measured in (tests, probes)."""
+    rp = data.xmat[parent].reshape(3, 3)
+    pos = rp.T @ (data.xpos[child] - data.xpos[parent])
+    q, qp = np.zeros(4), np.zeros(4)
+    mujoco.mju_mat2Quat(qp, data.xmat[parent])
+    mujoco.mju_negQuat(qp, qp)
+    mujoco.mju_mulQuat(q, qp, data.xquat[child])
+    rv = np.zeros(3)
+    mujoco.mju_quat2Vel(rv, q, 1.0)
+    return pos, rv
+
+
 def weld_rows(model: mujoco.MjModel, data: mujoco.MjData) -> dict[int, np.ndarray]:
     """Equality id -> its six constraint rows in ``data`` (after a forward pass)."""
     rows: dict[int, list[int]] = {}
