@@ -474,3 +474,24 @@ def test_link_yaw_scale_scales_only_the_inter_segment_yaw_spring():
         k0, k1 = m0.jnt_stiffness[m0.joint(j).id], m1.jnt_stiffness[m1.joint(j).id]
         assert k1 == pytest.approx(k0 * (0.35 if kind == "yaw" else 1.0)), kind
     assert base.key() != soft.key()
+
+
+@pytest.mark.parametrize("part", list(LEGS))
+def test_leg_rot_scale_scales_the_passive_leg_rotations_by_measurement(part):
+    """physics.leg_rot_scale: the knee's and foot's two passive rotations follow it, the
+    servoed one (hip yaw about z, knee roll about x) and the slides do not."""
+    cfg = _cfg(segments=3).replace(physics={"hip_scale": 1.0, "knee_scale": 1.0,
+                                            "leg_rot_scale": 0.4})
+    m, _ = _free_model(cfg)
+    child = m.body((names.hip if part == "hip" else names.knee)(1, "left")).id
+    parent = int(m.body_parentid[child])
+    lin, rot = LEGS[part]
+    servo_axis = 2 if part == "hip" else 0
+    for i, axis in enumerate(np.eye(3)):
+        assert _measure(m, parent, child, np.zeros(3), axis, False, 0.5) == \
+            pytest.approx(lin, rel=0.05)
+        want = rot if i == servo_axis else 0.4 * rot
+        assert _measure(m, parent, child, np.zeros(3), axis, True, 2.0) == \
+            pytest.approx(want, rel=0.05), i
+    assert cfg.key() != _cfg(segments=3).replace(
+        physics={"hip_scale": 1.0, "knee_scale": 1.0}).key()

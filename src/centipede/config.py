@@ -318,6 +318,9 @@ class Physics:
     link_yaw_scale: segments model: multiplies the inter-segment yaw spring and damper
         (the rotational drives' share of the bending stiffness between neighbouring
         segments; the active links' lever arm, in the muscles, is not scaled).
+    leg_rot_scale: segments and mass_points models: multiplies the stiffness and damping
+        of the knees' and feet's passive rotations (the table's 8500 and 7000/40; the
+        servoed hip yaw and knee roll keep hip_scale / knee_scale).
     damping_time: every spring and servo gets damping >= stiffness * damping_time (s).
         Stiffness is integrated explicitly; damping implicitly, so at step h a spring of
         any stiffness on a light link is stable when damping > stiffness * h / 2.
@@ -350,6 +353,7 @@ class Physics:
     trunk_joints: tuple[str, ...] = ("slide", "yaw", "pitch")
     trunk_rot_scale: float = 0.3
     link_yaw_scale: float = 1.0
+    leg_rot_scale: float = 1.0
 
     def __post_init__(self):
         _set(self, "timestep", _num("physics.timestep", self.timestep, 1e-5, 0.1, lo_open=True))
@@ -383,6 +387,8 @@ class Physics:
                                            0, 100))
         _set(self, "link_yaw_scale", _num("physics.link_yaw_scale", self.link_yaw_scale,
                                           0, 100))
+        _set(self, "leg_rot_scale", _num("physics.leg_rot_scale", self.leg_rot_scale,
+                                         0, 100))
         _set(self, "muscle_force", _num("physics.muscle_force", self.muscle_force, 0, 1e7))
         _set(self, "foot_force_max", _num("physics.foot_force_max", self.foot_force_max, 0,
                                           1e7))
@@ -455,7 +461,8 @@ _SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim"
              "physics": Physics}
 # fields added after stores of results were written, by section (see RunConfig.key);
 # a field added later whose default keeps the old behaviour goes here
-ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio", "link_yaw_scale"),
+ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio", "link_yaw_scale",
+                           "leg_rot_scale"),
                "body": ("model", "category4", "link_rotation"),
                "controller": ("hold_force",)}
 

@@ -104,7 +104,10 @@ def _passive(b, part: str, kinds, conn, sign: float, phys) -> None:
     k/d, hinges with its rotational k/d (axes mirrored left/right like the servos')."""
     for kind in kinds:
         slide = kind[0] == "s"
-        k_, d_ = (conn.linear_k, conn.linear_d) if slide else (conn.rot_k, conn.rot_d)
+        if slide:
+            k_, d_ = conn.linear_k, conn.linear_d
+        else:
+            k_, d_ = conn.rot_k * phys.leg_rot_scale, conn.rot_d * phys.leg_rot_scale
         axis = tuple(sign * a for a in _AXES[kind[1]])
         b.add_joint(name=names.leg_dof(part, kind),
                     type=mujoco.mjtJoint.mjJNT_SLIDE if slide else mujoco.mjtJoint.mjJNT_HINGE,
