@@ -102,3 +102,44 @@ def test_climbing_calibration_holds_on_and_gaits_are_the_papers_kinds():
     assert all(s["pattern"] == "peristaltic" for s in c), [s["pattern"] for s in c]
     a = [s for s in _climb(base=base, variant="A", beta=2.5) if s["status"] == "ok"]
     assert len(a) >= 3 and all(s["pattern"].startswith("retrograde") for s in a), a
+
+
+# ---- the calibrated segments body (configs/segments-calibrated.toml; docs/body-models.md,
+# "Calibrating the segments body"): the phenomena it is documented to hold, seeds 0-4 by
+# majority. Its one documented miss, A+C's retrograde walk with legs 1.5, is not here.
+SEGMENTS_CAL = Path(__file__).resolve().parents[1] / "configs" / "segments-calibrated.toml"
+WALK_CAL = {
+    "A-beta2-leg3-retrograde": (dict(variant="A", beta=2.0, leg_length=3.0), ("retrograde",)),
+    "A-beta0-leg6-direct": (dict(variant="A", beta=0.0, leg_length=6.0), ("direct",)),
+    "C-beta2-leg3-in-phase": (dict(variant="C", beta=2.0, leg_length=3.0),
+                              ("in_phase", "peristaltic")),
+    "AC-beta3-leg8-in-phase": (dict(variant="A+C", beta=3.0, leg_length=8.0),
+                               ("in_phase", "peristaltic")),
+}
+
+
+@pytest.mark.parametrize("name", list(WALK_CAL))
+def test_segments_calibrated_walking(name):
+    kw, kinds = WALK_CAL[name]
+    held, counts = _majority(_runs(base=load_toml(SEGMENTS_CAL), **kw),
+                             lambda p: p.startswith(kinds))
+    assert held, counts
+
+
+def test_segments_calibrated_climbs_as_the_paper_found():
+    base = load_toml(SEGMENTS_CAL)
+    c, a, ac = (_climb(base=base, variant=v, beta=2.5) for v in ("C", "A", "A+C"))
+    assert all(s["status"] == "ok" for s in c + a), [s["status"] for s in c + a]
+    dc, da = (np.mean([s["distance"] for s in x]) for x in (c, a))
+    assert dc >= 3.0 and dc > da, (dc, da)
+    held, counts = _majority(ac, lambda p: p in ("in_phase", "peristaltic"))
+    assert held, counts
+    for v in ("A", "C"):
+        runs = _climb(base=base, variant=v, beta=0.0)
+        assert all(s["status"] == "ok" for s in runs), (v, [s["status"] for s in runs])
+        assert np.mean([s["distance"] for s in runs]) < 1.0, v
+
+
+def test_segments_calibrated_feet_touch_the_ground():
+    runs = _runs(base=load_toml(SEGMENTS_CAL))
+    assert np.mean([s["feet_in_contact"] for s in runs]) >= 0.25
