@@ -3,8 +3,11 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 from centipede import bench, resolve
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_bare_replay_follows_the_same_trajectory():
@@ -43,3 +46,15 @@ def test_bench_one_body_model():
     out = json.loads(p.stdout)
     assert set(out["models"]) == {"segments"}
     assert out["models"]["segments"]["walk"]["body_model"] == "segments"
+
+
+def test_bench_a_config_times_its_body_and_physics():
+    cfg = "configs/segments-calibrated.toml"
+    p = subprocess.run([sys.executable, "-m", "centipede", "bench", "--json", "--repeat", "1",
+                        "--duration", "0.5", "--config", cfg], capture_output=True,
+                       text=True, timeout=300, cwd=ROOT)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert set(out["models"]) == {"segments"} and out["config"] == cfg
+    walk = out["models"]["segments"]["walk"]
+    assert walk["body_model"] == "segments" and walk["nv"] == 360

@@ -309,6 +309,7 @@ def test_sweep_commands_without_the_extra_say_what_to_install(args, tmp_path):
 @pytest.mark.parametrize("args,flag", [
     (("bench", "--scaling", "--repeat", "2"), "--repeat"),
     (("bench", "--gym", "--body-model", "segments"), "--body-model"),
+    (("bench", "--scaling", "--config", "c.toml"), "--config"),
     (("sweep", "mass", "--dask", "tcp://127.0.0.1:1", "--workers", "2", "--store", "s.db"),
      "--workers"),
     (("reproduce", "--dask", "tcp://127.0.0.1:1", "--workers", "2"), "--workers"),

@@ -127,16 +127,19 @@ STAGES = ("position", "velocity", "actuation", "constraint", "advance")
 
 
 def bench(*, repeat: int = 3, duration: float = 100.0, batch: int = 8,
-          models: tuple[str, ...] = BODY_MODELS) -> dict:
+          models: tuple[str, ...] = BODY_MODELS, base: dict | None = None) -> dict:
     """Both scenarios' figures (see bench_scenario) for every body model in ``models``:
     ``out[scenario]`` for the default body, ``out["models"][model][scenario]`` for each;
-    plus the machine's core count."""
+    plus the machine's core count. ``base`` (a config file's tables, e.g.
+    ``configs/segments-calibrated.toml``) is applied under each model's runs."""
     out: dict = {"models": {}}
     default = resolve().body.model
+    base = dict(base or {})
     for body_model in models:
         per = out["models"][body_model] = {}
         for name, flat in SCENARIOS.items():
-            cfg = resolve({"body": {"model": body_model}}, duration=duration, **flat)
+            tables = {**base, "body": {**base.get("body", {}), "model": body_model}}
+            cfg = resolve(tables, duration=duration, **flat)
             per[name] = bench_scenario(cfg, repeat=repeat, batch=batch)
             if body_model == default:
                 out[name] = per[name]

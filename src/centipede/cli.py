@@ -260,6 +260,9 @@ def _bench_warp(args) -> int:
 
 
 def cmd_bench(args) -> int:
+    if args.config is not None and (args.scaling or args.gym or args.backend == "warp"):
+        raise UsageError("--config: has no meaning with --scaling, --gym or --backend warp; "
+                         "leave it out")
     if args.backend == "warp":
         return _bench_warp(args)
     for flag in ("device", "worlds"):
@@ -306,8 +309,18 @@ def cmd_bench(args) -> int:
                       f"{r['vector_env_ratio']:.3f} (CPU time {r['vector_env_ratio_cpu']:.3f}),"
                       f" distances equal: {r['distances_equal']}")
         return 0
-    models = BODY_MODELS if args.body_model is None else (args.body_model,)
-    result = bench.bench(repeat=args.repeat, duration=duration, models=models)
+    base = None
+    if args.config:
+        base = load_toml(args.config)
+        if args.body_model is not None:
+            raise UsageError("--body-model: not with --config (the config names its body "
+                             "model); leave one out")
+        models = (resolve(base).body.model,)
+    else:
+        models = BODY_MODELS if args.body_model is None else (args.body_model,)
+    result = bench.bench(repeat=args.repeat, duration=duration, models=models, base=base)
+    if args.config:
+        result["config"] = str(args.config)
     print(json.dumps(result, indent=None if args.json else 2) if args.json
           else bench.format_table(result))
     return 0
@@ -430,6 +443,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--body-model", default=None, choices=BODY_MODELS, metavar="MODEL",
                    help="time only this body model (default: every one: "
                         f"{', '.join(BODY_MODELS)}; not with --scaling or --gym)")
+    b.add_argument("--config", metavar="FILE.toml", default=None,
+                   help="time this config's body and physics (e.g. "
+                        "configs/segments-calibrated.toml) instead of every body model's "
+                        "defaults; not with --body-model, --scaling or --gym")
     b.add_argument("--scaling", action="store_true",
                    help="instead: real-time factor against segments (6-48) and leg length")
     b.add_argument("--gym", action="store_true",
