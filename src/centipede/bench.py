@@ -272,7 +272,9 @@ def warp_bench(*, worlds: tuple[int, ...] = WARP_WORLDS, device: str = "cuda:0",
     device = warp_backend.check_device(device)
     base = resolve(duration=duration)
     warp_backend.run_batch([base.replace(sim={"duration": 0.1})] * 2, device=device)  # load
-    per_100s = resolve().sim.steps * resolve().substeps
+    full = resolve()
+    per_100s = full.sim.steps * full.substeps
+    steps = base.sim.steps * base.substeps
     rows = {}
     for w in worlds:
         cfgs = [base.replace(sim={"seed": s}) for s in range(w)]
@@ -280,7 +282,6 @@ def warp_bench(*, worlds: tuple[int, ...] = WARP_WORLDS, device: str = "cuda:0",
         t0 = time.perf_counter()
         res = warp_backend.run_batch(cfgs, device=device, timings=timings)
         wall = time.perf_counter() - t0
-        steps = base.sim.steps * base.substeps
         loop = sum(t["step_s"] for t in timings)
         status = [r.summary["status"] for r in res]
         rows[str(w)] = {
