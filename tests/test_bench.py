@@ -31,7 +31,7 @@ def test_bench_json_keys():
                     "speedup_2_workers"):
             assert key in out[name], (name, key)
     assert set(out["models"]) == {"rigid", "segments", "mass_points"}
-    assert out["models"]["rigid"]["walk"] == out["walk"]             # the default body
+    assert out["models"]["segments"]["walk"] == out["walk"]          # the default body
     seg = out["models"]["segments"]["walk"]
     assert seg["body_model"] == "segments" and seg["nv"] == 360
     assert seg["dominant_stage"] in bench.STAGES

@@ -9,8 +9,12 @@ import pytest
 from centipede import config, model, names, resolve, sim
 from centipede.creature import points, table
 
-SEGMENTS = {"body": {"model": "segments"}}
+SEGMENTS = {"body": {"model": "segments"}}       # with its calibrated physics (the default)
 POINTS = {"body": {"model": "mass_points"}}
+RIGID = {"body": {"model": "rigid"}}
+# the segments body with the table's physics (every scale 1 but the leg servos'), for the
+# stiffness measurements against the table
+TABLE = {"body": {"model": "segments"}, "physics": dict(config.TABLE_PHYSICS)}
 COMPLIANT = {"segments": SEGMENTS, "mass_points": POINTS}
 # the mass_points body costs ~5x the segments body per step: shorter behaviour runs
 SECONDS = {"segments": 5.0, "mass_points": 3.0}
@@ -137,7 +141,7 @@ LEGS = {"hip": (1750, 8500), "knee": (4500, 7000)}
 @pytest.mark.parametrize("part", list(LEGS))
 @pytest.mark.parametrize("side", names.SIDES)
 def test_leg_connection_stiffness_by_measurement(part, side):
-    cfg = _cfg(segments=3).replace(physics={"hip_scale": 1.0, "knee_scale": 1.0})
+    cfg = _cfg(TABLE, segments=3).replace(physics={"hip_scale": 1.0, "knee_scale": 1.0})
     m, _ = _free_model(cfg)
     body = (names.hip if part == "hip" else names.knee)(1, side)
     child = m.body(body).id
@@ -151,7 +155,7 @@ def test_leg_connection_stiffness_by_measurement(part, side):
 
 
 def test_rigid_model_keeps_its_hinge_legs():
-    m, _ = model.build(resolve())
+    m, _ = model.build(resolve(RIGID))
     assert m.nv == 6 + 11 * 3 + 48
     with pytest.raises(KeyError):
         m.joint(names.leg_dof(names.hip(0, "left"), "sx"))
@@ -429,26 +433,46 @@ def test_hold_force_changes_the_run_but_not_the_recorded_force_sign():
 
 def test_a_batch_does_not_mix_body_models():
     with pytest.raises(ValueError, match="body model"):
-        sim.run_batch([resolve(duration=0.1), _cfg(duration=0.1)])
+        sim.run_batch([resolve(RIGID, duration=0.1), _cfg(duration=0.1)])
 
 
 # ---- store keys ------------------------------------------------------------------------
 
 def test_store_keys_differ_between_models_and_defaults_keep_old_keys():
-    rigid = resolve()
-    keys = {rigid.key(), _cfg().key(),
+    rigid = resolve(RIGID)
+    keys = {_cfg(TABLE).key(), rigid.key(), _cfg().key(),
             _cfg({"body": {"model": "segments", "category4": "code"}}).key(),
             rigid.replace(controller={"hold_force": True}).key(),
             rigid.replace(body={"category4": "code"}).key(), _cfg(POINTS).key(),
             _cfg({"body": {"model": "mass_points", "category4": "code"}}).key()}
-    assert len(keys) == 7
-    # fields at their default stay out of the key: a store written before they existed
-    # resumes (its keys were computed without them)
+    assert len(keys) == 8
+    # fields at the value runs had before they existed stay out of the key: a store
+    # written before them resumes (its keys were computed without them), and its stored
+    # configs, which lack them, load as what they were (a config without body.model is
+    # a rigid run)
     d = rigid.to_dict()
     for sec, fields in config.ADDED_LATER.items():
         for f in fields:
             del d[sec][f]
-    assert config.from_dict(d).key() == rigid.key()
+    assert config.from_stored(d).key() == rigid.key()
+    assert config.from_stored(d).body.model == "rigid"
+
+
+def test_each_body_model_brings_its_calibrated_physics():
+    seg, rigid = resolve(), resolve(RIGID)
+    assert seg.body.model == "segments" and rigid.body.model == "rigid"
+    for name, value in config.MODEL_PHYSICS["segments"].items():
+        assert getattr(seg.physics, name) == value
+        assert getattr(rigid.physics, name) == config.TABLE_PHYSICS[name]
+    # the saved config is the resolved one: it loads back to the same run
+    assert config.from_dict(seg.to_dict()).key() == seg.key()
+    # a new model takes its own defaults; a physics value the config set stays
+    assert seg.replace(body={"model": "rigid"}).key() == rigid.key()
+    assert rigid.replace(body={"model": "segments"}).key() == seg.key()
+    given = resolve({"body": {"model": "rigid"}, "physics": {"hip_scale": 2.0}})
+    assert given.replace(body={"model": "segments"}).physics.hip_scale == 2.0
+    assert given.replace(body={"model": "segments"}).physics.knee_scale == \
+        config.MODEL_PHYSICS["segments"]["knee_scale"]
 
 
 @pytest.mark.parametrize("name", list(COMPLIANT))
@@ -466,8 +490,8 @@ def test_unknown_body_model_is_a_config_error():
 
 
 def test_link_yaw_scale_scales_only_the_inter_segment_yaw_spring():
-    base, soft = _cfg(), _cfg({"body": {"model": "segments"},
-                               "physics": {"link_yaw_scale": 0.35}})
+    base = _cfg(TABLE)
+    soft = base.replace(physics={"link_yaw_scale": 0.35})
     (m0, _), (m1, _) = model.build(base), model.build(soft)
     for kind in ("slide", "sway", "heave", "roll", "pitch", "yaw"):
         j = names.trunk_joint(3, kind)

@@ -297,6 +297,7 @@ class _Stop(BaseException):
 def test_interrupted_study_resumes_with_the_same_proposals(tmp_path, monkeypatch, cut):
     from centipede.calibrate import study
     sp = parse_space({"parameters": {"physics.hip_scale": {"low": 0.3, "high": 1.2}},
+                      "fixed": {"body": {"model": "rigid"}},
                       "enqueue_defaults": True, "enqueue": [{"physics.hip_scale": 1.1}]})
     tg = load_targets(CAL / "smoke-targets.toml")
     monkeypatch.setattr(study, "evaluate", _fake_evaluate)

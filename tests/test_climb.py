@@ -30,8 +30,8 @@ def test_pole_geometry_matches_config(incline):
 
 
 def test_climb_frictions_and_initial_fold():
-    cfg = resolve(scenario="climb", leg_length=1.5)
-    m, lay = model.build(cfg)
+    cfg = resolve({"body": {"model": "rigid"}}, scenario="climb", leg_length=1.5)
+    m, lay = model.build(cfg)     # the rigid body: its start is folded
     assert m.geom_friction[m.geom(names.POLE).id][0] == 0.0
     foot = m.geom(names.foot(3, "left")).id
     assert m.geom_friction[foot][0] == 5.0 and m.geom_condim[foot] == 3

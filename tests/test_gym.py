@@ -261,8 +261,9 @@ def test_vector_env_matches_run_batch_and_autoresets():
 
 
 def test_vector_env_worlds_end_apart():
-    """A world that falls is reset on its own; the others step on."""
-    env = cg.CentipedeVectorEnv(2, scenario="climb", duration=10.0)
+    """A world that falls is reset on its own; the others step on (the rigid body, which
+    falls off the pole within seconds, seed 2 first)."""
+    env = cg.CentipedeVectorEnv(2, scenario="climb", duration=10.0, body_model="rigid")
     policy = cg.PaperController(env)
     obs, _ = env.reset(seed=[2, 1])
     policy.reset(seed=[2, 1])

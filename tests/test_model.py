@@ -1,4 +1,5 @@
-"""The compiled model matches its config; names, signs and the golden MJCF."""
+"""The rigid body's compiled model matches its config; names, signs and the golden MJCF.
+(The compliant bodies', the default segments body's included: tests/test_body_models.py.)"""
 
 import os
 from pathlib import Path
@@ -7,9 +8,15 @@ import mujoco
 import numpy as np
 import pytest
 
-from centipede import model, names, resolve
+from centipede import model, names
+from centipede import resolve as _resolve
 
 GOLDEN = Path(__file__).parent / "golden"
+
+
+def resolve(**flat):
+    """The rigid body (body.model = "rigid") with these flat overrides."""
+    return _resolve({"body": {"model": "rigid"}}, **flat)
 
 
 @pytest.mark.parametrize("n,legs", [(3, 1.0), (12, 3.0), (22, [3.0] * 11 + [1.0] * 11)])

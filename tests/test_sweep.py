@@ -8,6 +8,7 @@ import sqlite3
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -68,11 +69,18 @@ def test_a_parameter_added_later_keeps_stored_keys():
     """Keys of runs stored before physics.pole_* existed (pinned from commit 04b8206)
     still match at its default, so resuming such a store recomputes nothing; a
     non-default value is a different run."""
-    from centipede import resolve
-    assert resolve().key() == "b1e5cc24aac6d84dcd30f293b99f6ff5"
-    climb = resolve(scenario="climb", variant="C", beta=2.5, leg_length=1.5, seed=3)
+    from centipede import load_toml, resolve
+    rigid = {"body": {"model": "rigid"}}        # the default body then
+    assert resolve(rigid).key() == "b1e5cc24aac6d84dcd30f293b99f6ff5"
+    climb = resolve(rigid, scenario="climb", variant="C", beta=2.5, leg_length=1.5, seed=3)
     assert climb.key() == "e24db45910e86e135bbf554ebe4671b7"
     assert climb.replace(physics={"pole_dampratio": 3.0}).key() != climb.key()
+    # the segments body became the default with its calibrated physics: its runs keep
+    # the keys they had under configs/segments-calibrated.toml (pinned from cdea839), so
+    # docs/reproduction/'s store, computed from that file, is the default's
+    assert resolve().key() == "d5262b065e0aa69933dcb2f268ca7f94"
+    cal = load_toml(Path(__file__).resolve().parents[1] / "configs" / "segments-calibrated.toml")
+    assert resolve(cal).key() == resolve().key()
 
 
 def test_store_loads_without_pickle(tmp_path):

@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 
 from centipede import model, sim
-from centipede.config import from_dict
+from centipede.config import TABLE_PHYSICS, from_dict
 
 CAP = 7.0          # rad/s, PhysX's default maxAngularVelocity
 CONDITIONS = {
@@ -58,7 +58,9 @@ def main() -> None:
     a = ap.parse_args()
     rows = {}
     for name, over in CONDITIONS.items():
-        d = {"body": {"model": a.body_model}, "sim": {"seed": a.seed, "duration": a.duration}}
+        # the table's physics: both compliant models' defaults when this probe ran
+        d = {"body": {"model": a.body_model}, "sim": {"seed": a.seed, "duration": a.duration},
+             "physics": dict(TABLE_PHYSICS)}
         for sec, vals in over.items():
             d.setdefault(sec, {}).update(vals)
         w = speeds(from_dict(d))

@@ -33,12 +33,16 @@ def _seeds(text: str) -> list[int]:
 
 
 def _cfg(spec: dict, variant: str, cond: str, seed: int) -> config.RunConfig:
-    """A variant is config tables; ``config = "configs/X.toml"`` (from the repository
-    root) puts that file under them, so a shipped config is scored as it is."""
+    """A variant is config tables over the table's physics (config.TABLE_PHYSICS: every
+    body model's defaults when the scorecard was made; the segments body has its own
+    since); ``config = "configs/X.toml"`` (from the repository root) puts that file under
+    them instead, so a shipped config is scored as it is."""
     base = dict(spec["variants"][variant])
     if "config" in base:
         shipped = config.resolve(config.load_toml(HERE.parents[1] / base.pop("config")))
         base = shipped.replace(**base).to_dict()
+    else:
+        base["physics"] = {**config.TABLE_PHYSICS, **base.get("physics", {})}
     flat = dict(spec["conditions"][cond]["run"], seed=seed, duration=spec["duration"])
     return config.resolve(base, **flat)
 

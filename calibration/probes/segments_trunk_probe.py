@@ -17,6 +17,7 @@ from collections import Counter
 import numpy as np
 
 from centipede import resolve, sim
+from centipede.config import TABLE_PHYSICS
 from centipede.creature import table
 
 COLUMN = {"slide": 0, "sway": 1, "heave": 2, "roll": 3, "pitch": 4, "yaw": 5}
@@ -55,8 +56,9 @@ def main(argv=None):
         sim._compiled.cache_clear()
         for name in a.conditions:
             over, ok = CONDITIONS[name]
-            cfgs = [resolve({"body": {"model": "segments"}}, seed=s, duration=100.0, **over)
-                    for s in range(a.seeds)]
+            # the table's physics: the segments body's defaults when this probe ran
+            cfgs = [resolve({"body": {"model": "segments"}, "physics": dict(TABLE_PHYSICS)},
+                            seed=s, duration=100.0, **over) for s in range(a.seeds)]
             runs = [r.summary for r in sim.run_batch(cfgs, nthread=a.nthread, record="tail")]
             if ok == "climb":
                 hits = sum(s["status"] == "ok" and s["distance"] >= 3 for s in runs)

@@ -65,10 +65,12 @@ def add_config_flags(p: argparse.ArgumentParser, *, run_flags: bool = True) -> N
     g.add_argument("--trunk-mass", type=str, metavar="M",
                    help="mass of one trunk segment, 0.01-10 (default 0.3)")
     g.add_argument("--body-model", type=str, metavar="{" + ",".join(BODY_MODELS) + "}",
-                   help="how the body's connections become MuJoCo elements: rigid "
-                        "(default), segments (six-way compliant trunk links, knees and "
-                        "feet) or mass_points (every mass point a body, every connection "
-                        "a six-way spring); see docs/body-models.md")
+                   help="how the body's connections become MuJoCo elements: segments "
+                        "(default: six-way compliant trunk links, knees and feet), rigid "
+                        "(one rigid body per segment, legs two servoed hinges) or "
+                        "mass_points (every mass point a body, every connection a six-way "
+                        "spring); each model brings the physics it was calibrated with; "
+                        "see docs/body-models.md")
     if run_flags:
         g.add_argument("--variant", type=str, metavar="{A,C,A+C}",
                        help="leg-phase feedback: angle detector (A), contraction detector "

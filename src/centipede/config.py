@@ -29,6 +29,20 @@ BODY_MODELS = ("rigid", "segments", "mass_points")
 # (RunConfig.key) for every model but "rigid" (whose stored runs predate it), so runs of
 # different bodies or code never mix in one store; bump it when a model's physics changes
 MODEL_VERSIONS = {"segments": 1, "mass_points": 1}
+# the physics each body model is calibrated with: the defaults of these Physics fields
+# (None there) per body model. rigid and mass_points keep the table's calibration
+# (docs/calibration.md); segments has its own (docs/body-models.md, "Calibrating the
+# segments body": trial 15 of calibration/studies/segments-legs)
+TABLE_PHYSICS = {"hip_scale": 0.6, "knee_scale": 0.3, "contact_timeconst": 0.04,
+                  "contact_dampratio": 1.0, "damping_time": 0.05, "link_yaw_scale": 1.0,
+                  "leg_rot_scale": 1.0}
+MODEL_PHYSICS = {
+    "rigid": TABLE_PHYSICS,
+    "mass_points": TABLE_PHYSICS,
+    "segments": {"hip_scale": 1.4276, "knee_scale": 0.1728, "contact_timeconst": 0.06293,
+                 "contact_dampratio": 2.311, "damping_time": 0.06245,
+                 "link_yaw_scale": 0.9665, "leg_rot_scale": 0.1193},
+}
 
 
 def _num(name: str, value: Any, lo: float | None = None, hi: float | None = None, *,
@@ -97,11 +111,12 @@ class Body:
     point_radius: radius of every mass-point sphere; 0.02-1.
     foot_knee ... body_active: SPEC §2's five connection categories.
     foot_friction: Coulomb friction foot <-> ground/pole; trunk_friction: trunk <-> ground.
-    model: how the connections become MJCF (docs/body-models.md): "rigid" (one rigid
-        body per segment on an axial slide and hinges, legs two servoed hinges) or
-        "segments" (rigid octahedra joined in all six directions, every knee and foot a
-        six-way compliant child) or "mass_points" (every mass point its own body, every
-        connection a six-way spring: the original's structure).
+    model: how the connections become MJCF (docs/body-models.md): "segments" (default:
+        rigid octahedra joined in all six directions, every knee and foot a six-way
+        compliant child), "rigid" (one rigid body per segment on an axial slide and
+        hinges, legs two servoed hinges) or "mass_points" (every mass point its own body,
+        every connection a six-way spring: the original's structure). The model picks
+        the defaults of the physics it was calibrated with (config.MODEL_PHYSICS).
     category4: reading of the original's back/belly links between segments: "paper"
         (the paper's table: body_passive) or "code" (its code: the active group's
         values, without a moving target; the ring inside a segment is body_passive).
@@ -130,7 +145,7 @@ class Body:
         linear_k=1500, linear_d=20, rot_k=6000, rot_d=30))
     foot_friction: float = 5.0
     trunk_friction: float = 0.7
-    model: str = "rigid"
+    model: str = "segments"
     category4: str = "paper"
     link_rotation: str = "series"
 
@@ -336,24 +351,24 @@ class Physics:
     cone: str = "elliptic"
     impratio: float = 1.0
     noslip_iterations: int = 0
-    contact_timeconst: float = 0.04
-    contact_dampratio: float = 1.0
+    contact_timeconst: float | None = None        # the body model's (MODEL_PHYSICS)
+    contact_dampratio: float | None = None        # the body model's (MODEL_PHYSICS)
     contact_dmin: float = 0.9
     pole_timeconst: float = 0.03
     pole_dampratio: float = 1.0
     leg_armature: float = 0.0
     trunk_armature: float = 0.0
-    hip_scale: float = 0.6
-    knee_scale: float = 0.3
+    hip_scale: float | None = None        # the body model's (MODEL_PHYSICS)
+    knee_scale: float | None = None        # the body model's (MODEL_PHYSICS)
     slide_scale: float = 0.6
     pitch_scale: float = 1.0
     muscle_force: float = 0.0
     foot_force_max: float = 0.0
-    damping_time: float = 0.05
+    damping_time: float | None = None        # the body model's (MODEL_PHYSICS)
     trunk_joints: tuple[str, ...] = ("slide", "yaw", "pitch")
     trunk_rot_scale: float = 0.3
-    link_yaw_scale: float = 1.0
-    leg_rot_scale: float = 1.0
+    link_yaw_scale: float | None = None        # the body model's (MODEL_PHYSICS)
+    leg_rot_scale: float | None = None        # the body model's (MODEL_PHYSICS)
 
     def __post_init__(self):
         _set(self, "timestep", _num("physics.timestep", self.timestep, 1e-5, 0.1, lo_open=True))
@@ -368,10 +383,8 @@ class Physics:
         _set(self, "noslip_iterations", _num("physics.noslip_iterations",
                                              self.noslip_iterations, 0, 100, integer=True))
         _set(self, "impratio", _num("physics.impratio", self.impratio, 0.01, 1000))
-        _set(self, "contact_timeconst", _num("physics.contact_timeconst", self.contact_timeconst,
-                                             0, 1, lo_open=True))
-        _set(self, "contact_dampratio", _num("physics.contact_dampratio", self.contact_dampratio,
-                                             0, 100, lo_open=True))
+        self._opt("contact_timeconst", 0, 1, lo_open=True)
+        self._opt("contact_dampratio", 0, 100, lo_open=True)
         _set(self, "contact_dmin", _num("physics.contact_dmin", self.contact_dmin, 0, 0.9999))
         _set(self, "pole_timeconst", _num("physics.pole_timeconst", self.pole_timeconst,
                                           0, 1, lo_open=True))
@@ -380,15 +393,12 @@ class Physics:
         _set(self, "leg_armature", _num("physics.leg_armature", self.leg_armature, 0, 100))
         _set(self, "trunk_armature", _num("physics.trunk_armature", self.trunk_armature, 0, 100))
         for name in ("hip_scale", "knee_scale", "slide_scale", "pitch_scale"):
-            _set(self, name, _num(f"physics.{name}", getattr(self, name), 0, 100,
-                                  lo_open=True))
-        _set(self, "damping_time", _num("physics.damping_time", self.damping_time, 0, 1))
+            self._opt(name, 0, 100, lo_open=True)
+        self._opt("damping_time", 0, 1)
         _set(self, "trunk_rot_scale", _num("physics.trunk_rot_scale", self.trunk_rot_scale,
                                            0, 100))
-        _set(self, "link_yaw_scale", _num("physics.link_yaw_scale", self.link_yaw_scale,
-                                          0, 100))
-        _set(self, "leg_rot_scale", _num("physics.leg_rot_scale", self.leg_rot_scale,
-                                         0, 100))
+        self._opt("link_yaw_scale", 0, 100)
+        self._opt("leg_rot_scale", 0, 100)
         _set(self, "muscle_force", _num("physics.muscle_force", self.muscle_force, 0, 1e7))
         _set(self, "foot_force_max", _num("physics.foot_force_max", self.foot_force_max, 0,
                                           1e7))
@@ -397,6 +407,18 @@ class Physics:
             raise ConfigError("physics.trunk_joints", "must hold slide and yaw, optionally "
                               f"pitch and roll; got {list(joints)}")
         _set(self, "trunk_joints", tuple(j for j in TRUNK_JOINTS if j in joints))
+
+    def _opt(self, name: str, lo: float, hi: float, lo_open: bool = False) -> None:
+        """Validate a number that may be None (the body model's default, MODEL_PHYSICS)."""
+        value = getattr(self, name)
+        if value is not None or name not in MODEL_PHYSICS["segments"]:
+            _set(self, name, _num(f"physics.{name}", value, lo, hi, lo_open=lo_open))
+
+    def for_model(self, body_model: str) -> "Physics":
+        """This physics with every field left at None set to the body model's default."""
+        unset = {k: v for k, v in MODEL_PHYSICS[body_model].items()
+                 if getattr(self, k) is None}
+        return dataclasses.replace(self, **unset) if unset else self
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -410,6 +432,7 @@ class RunConfig:
     physics: Physics = field(default_factory=Physics)
 
     def __post_init__(self):
+        _set(self, "physics", self.physics.for_model(self.body.model))
         ratio = self.sim.control_dt / self.physics.timestep
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
             raise ConfigError("physics.timestep", f"must divide sim.control_dt "
@@ -434,10 +457,9 @@ class RunConfig:
         in ADDED_LATER are left out while at their default, so that a run stored before
         they existed keeps its key (it is the same run); so is a folded climbing start."""
         d = self.to_dict()
-        for sec, names in ADDED_LATER.items():
-            defaults = _SECTIONS[sec]()
-            for name in names:
-                if d[sec][name] == getattr(defaults, name):
+        for sec, fields_ in ADDED_LATER.items():
+            for name, before in fields_.items():
+                if d[sec][name] == before:
                     del d[sec][name]
         # the start pose as simulated: absent where it is the folded one every run stored
         # before the field existed had ("auto" and its resolved pose are the same run)
@@ -453,18 +475,29 @@ class RunConfig:
         return hashlib.sha256(blob.encode()).hexdigest()[:32]
 
     def replace(self, **sections: Mapping[str, Any]) -> "RunConfig":
-        """A copy with some fields changed: ``cfg.replace(controller={"beta": 3})``."""
-        return from_dict(_merge(self.to_dict(), sections))
+        """A copy with some fields changed: ``cfg.replace(controller={"beta": 3})``. A new
+        body model takes its own physics defaults where this config had its model's
+        (physics given in ``sections`` wins)."""
+        d = self.to_dict()
+        model = (sections.get("body") or {}).get("model", self.body.model)
+        if model != self.body.model:
+            given = sections.get("physics") or {}
+            for name, value in MODEL_PHYSICS[self.body.model].items():
+                if d["physics"][name] == value and name not in given:
+                    d["physics"][name] = None
+        return from_dict(_merge(d, sections))
 
 
 _SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim": Sim,
              "physics": Physics}
-# fields added after stores of results were written, by section (see RunConfig.key);
-# a field added later whose default keeps the old behaviour goes here
-ADDED_LATER = {"physics": ("pole_timeconst", "pole_dampratio", "link_yaw_scale",
-                           "leg_rot_scale"),
-               "body": ("model", "category4", "link_rotation"),
-               "controller": ("hold_force",)}
+# fields added after stores of results were written, by section, with the value every
+# run stored before them had (see RunConfig.key): a field added later goes here with the
+# value that keeps the old behaviour. body.model was "rigid" before the segments body
+# became the default, so a rigid run keeps its key and a segments run names its model
+ADDED_LATER = {"physics": {"pole_timeconst": 0.03, "pole_dampratio": 1.0,
+                           "link_yaw_scale": 1.0, "leg_rot_scale": 1.0},
+               "body": {"model": "rigid", "category4": "paper", "link_rotation": "series"},
+               "controller": {"hold_force": False}}
 
 
 def _merge(base: dict, over: Mapping) -> dict:
@@ -502,6 +535,18 @@ def from_dict(data: Mapping) -> RunConfig:
     if unknown:
         raise ConfigError(unknown[0], f"unknown section; allowed: {', '.join(_SECTIONS)}")
     return RunConfig(**{k: _build(_SECTIONS[k], v, k) for k, v in data.items()})
+
+
+def from_stored(data: Mapping) -> RunConfig:
+    """A RunConfig from a full config stored by any earlier version (a store's runs, a
+    run folder's config.toml): a field in ADDED_LATER that it lacks takes the value every
+    run had before the field existed (a config without body.model is a rigid run)."""
+    data = {k: dict(v) if isinstance(v, Mapping) else v for k, v in data.items()}
+    for sec, fields_ in ADDED_LATER.items():
+        if isinstance(data.get(sec), dict):
+            for name, before in fields_.items():
+                data[sec].setdefault(name, before)
+    return from_dict(data)
 
 
 def load_toml(path: str | Path) -> dict:

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..config import CONNECTIONS, ConfigError, RunConfig, _SECTIONS, from_dict, load_toml
+from ..config import CONNECTIONS, Body, ConfigError, _SECTIONS, from_dict, load_toml
 
 SPACE_KEYS = ("parameters", "fixed", "enqueue_defaults", "enqueue")
 PARAM_KEYS = ("low", "high", "log", "int", "choices")
@@ -90,7 +90,17 @@ class Space:
                 "enqueue": [dict(sorted(e.items())) for e in self.enqueue]}
 
     def fingerprint(self) -> str:
-        return json.dumps(self.to_dict(), sort_keys=True, default=str)
+        """What a study records to recognise its space: its canonical form with the body
+        model made explicit (the default where the space does not fix one), except
+        "rigid", which every study made before the segments body was the default had
+        without saying so (those studies resume with "body.model" = "rigid" fixed)."""
+        d = self.to_dict()
+        model = self.fixed.get("body.model", Body().model)
+        if model == "rigid":
+            d["fixed"].pop("body.model", None)
+        else:
+            d["fixed"]["body.model"] = model
+        return json.dumps(d, sort_keys=True, default=str)
 
 
 def check_keys(prefix: str, table: Mapping, allowed: tuple[str, ...]) -> None:
@@ -105,15 +115,16 @@ def check_keys(prefix: str, table: Mapping, allowed: tuple[str, ...]) -> None:
 # --- dotted names ---------------------------------------------------------------------
 
 
-def field_default(name: str, where: str = "") -> Any:
-    """The default value of a dotted RunConfig field; ConfigError if there is none."""
+def field_default(name: str, where: str = "", base: Mapping | None = None) -> Any:
+    """The default value of a dotted RunConfig field on top of the nested config ``base``
+    (the physics defaults depend on body.model); ConfigError if there is none."""
     parts = name.split(".")
     label = f"{where}{name}"
     sections = ", ".join(_SECTIONS)
     if len(parts) < 2 or parts[0] not in _SECTIONS:
         raise ConfigError(label, f"unknown parameter; a dotted name section.field with "
                           f"section one of {sections}")
-    obj = RunConfig()
+    obj = from_dict(base or {})
     sec = getattr(obj, parts[0])
     names = [f.name for f in dataclasses.fields(sec)]
     if parts[1] not in names:
@@ -234,7 +245,7 @@ def parse_space(data: Mapping[str, Any], *, path: str = "") -> Space:
     if not isinstance(ed, bool):
         raise ConfigError(f"{where}enqueue_defaults", f"must be true or false, got {ed!r}")
     if ed:
-        enqueue.append({p.name: field_default(p.name) for p in params})
+        enqueue.append({p.name: field_default(p.name, base=nest(fixed)) for p in params})
     extra = data.get("enqueue", [])
     if not isinstance(extra, list) or not all(isinstance(e, Mapping) for e in extra):
         raise ConfigError(f"{where}enqueue", "must be an array of tables ([[enqueue]])")
@@ -243,7 +254,8 @@ def parse_space(data: Mapping[str, Any], *, path: str = "") -> Space:
         bad = sorted(set(e) - {p.name for p in params})
         if bad:
             raise ConfigError(f"{where}enqueue[{i}].{bad[0]}", "is not a searched parameter")
-        enqueue.append({p.name: e.get(p.name, field_default(p.name)) for p in params})
+        enqueue.append({p.name: e.get(p.name, field_default(p.name, base=nest(fixed)))
+                        for p in params})
     for i, e in enumerate(enqueue):
         label = f"{where}enqueue_defaults" if ed and i == 0 else \
             f"{where}enqueue[{i - int(ed)}]"

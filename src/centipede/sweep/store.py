@@ -273,13 +273,13 @@ class Store:
         """How many of the grid's runs were computed by other code: their stored key is
         not the key their stored config has now (a body model's physics version changed,
         or the config no longer loads)."""
-        from ..config import ConfigError, from_dict
+        from ..config import ConfigError, from_stored
         n = 0
         for key, blob in self.db.execute(
                 "SELECT r.key, r.config FROM members m JOIN runs r ON r.key = m.key "
                 "WHERE m.experiment=?", (experiment,)):
             try:
-                n += from_dict(json.loads(blob)).key() != key
+                n += from_stored(json.loads(blob)).key() != key
             except (ConfigError, TypeError, ValueError):
                 n += 1
         return n
