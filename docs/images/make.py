@@ -31,10 +31,13 @@ def main() -> int:
     img = next(video.render_frames(cfg, one, SIZE))
     Image.fromarray(img).save(HERE / "walker.png", optimize=True)
     s = res.summary
+    cpd = abs(s["cpd_circ_mean"])
+    sides = "in phase" if cpd < np.pi / 4 else ("in anti-phase" if cpd > 3 * np.pi / 4
+                                                else "out of phase")
     plots.save_figure(plots.footfall_figure(
         res.timeseries, last=6.0,
         title=f"footfall of the default run, last 6 s: {s['pattern']} "
-              f"(CPD {s['cpd_circ_mean']:+.2f} rad: left and right in anti-phase)"),
+              f"(CPD {s['cpd_circ_mean']:+.2f} rad: left and right {sides})"),
         HERE / "footfall.png", dpi=80)
     print(f"wrote {HERE / 'walker.png'} and {HERE / 'footfall.png'} "
           f"({s['pattern']}, {s['distance']:.1f} units in {cfg.sim.duration:g} s)")
