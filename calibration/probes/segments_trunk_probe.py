@@ -6,6 +6,13 @@ joint_k and joint_d) by a factor, runs the walking conditions over seeds, prints
 A probe, not a model option: it patches the table for the process.
 
     nice python calibration/probes/segments_trunk_probe.py --dirs yaw --scales 1 0.5 0.25
+    nice python calibration/probes/segments_trunk_probe.py --config configs/segments-calibrated.toml \
+        --dirs sway --scales 0.5 0.25 --conditions "A+C b2.5 L1.5 retrograde" \
+        "climb A+C b2.5 peristaltic" "climb C b2.5 >= 3" "climb A b2.5" >> calibration/probes/segments_trunk_probe.jsonl
+
+Without --config the body has the table's physics (the segments body's defaults when the
+first rows of segments_trunk_probe.jsonl were measured); a row names its config when it
+had one.
 """
 
 from __future__ import annotations
@@ -16,7 +23,7 @@ from collections import Counter
 
 import numpy as np
 
-from centipede import resolve, sim
+from centipede import load_toml, resolve, sim
 from centipede.config import TABLE_PHYSICS
 from centipede.creature import table
 
@@ -27,6 +34,11 @@ CONDITIONS = {
     "A b2 L3 retrograde": (dict(variant="A", beta=2.0, leg_length=3.0), "retrograde"),
     "climb C b2.5 >= 3": (dict(scenario="climb", incline=90.0, leg_length=1.5, variant="C",
                                beta=2.5), "climb"),
+    # the environment switch's climbing half, and A's climb (C must out-climb it)
+    "climb A+C b2.5 peristaltic": (dict(scenario="climb", incline=90.0, leg_length=1.5,
+                                        variant="A+C", beta=2.5), "in_phase|peristaltic"),
+    "climb A b2.5": (dict(scenario="climb", incline=90.0, leg_length=1.5, variant="A",
+                          beta=2.5), "climb"),
 }
 
 
@@ -49,23 +61,25 @@ def main(argv=None):
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--conditions", nargs="+", default=list(CONDITIONS))
     p.add_argument("--nthread", type=int, default=1)
+    p.add_argument("--config", help="base config TOML (default: the table's physics)")
     a = p.parse_args(argv)
+    base = load_toml(a.config) if a.config else \
+        {"body": {"model": "segments"}, "physics": dict(TABLE_PHYSICS)}
     orig = table.inter_segment
     for scale in a.scales:
         table.inter_segment = patched(a.dirs, scale)
         sim._compiled.cache_clear()
         for name in a.conditions:
             over, ok = CONDITIONS[name]
-            # the table's physics: the segments body's defaults when this probe ran
-            cfgs = [resolve({"body": {"model": "segments"}, "physics": dict(TABLE_PHYSICS)},
-                            seed=s, duration=100.0, **over) for s in range(a.seeds)]
+            cfgs = [resolve(base, seed=s, duration=100.0, **over) for s in range(a.seeds)]
             runs = [r.summary for r in sim.run_batch(cfgs, nthread=a.nthread, record="tail")]
             if ok == "climb":
                 hits = sum(s["status"] == "ok" and s["distance"] >= 3 for s in runs)
             else:
-                hits = sum(str(s["pattern"]).startswith(ok) for s in runs)
+                hits = sum(str(s["pattern"]).startswith(tuple(ok.split("|"))) for s in runs)
             pats = Counter(s["pattern"] or s["status"] for s in runs)
-            print(json.dumps({"dirs": a.dirs, "scale": scale, "condition": name,
+            extra = {"config": a.config} if a.config else {}
+            print(json.dumps({**extra, "dirs": a.dirs, "scale": scale, "condition": name,
                               "hits": hits, "seeds": a.seeds, "patterns": dict(pats),
                               "distance": round(float(np.mean([s["distance"] or 0
                                                                for s in runs])), 1)}),

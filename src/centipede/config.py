@@ -305,6 +305,11 @@ class Sim:
 class Physics:
     """MuJoCo settings and the calibration of SPEC §2's gains onto MJCF (docs/calibration.md).
 
+    Seven fields default to None, "the body model's": hip_scale, knee_scale,
+    contact_timeconst, contact_dampratio, damping_time, link_yaw_scale and leg_rot_scale
+    take MODEL_PHYSICS[body.model] when a RunConfig is made (each body model has its own
+    calibration; docs/body-models.md), unless given.
+
     timestep: physics step (s); must divide sim.control_dt. gravity: downward acceleration.
     integrator, solver, iterations, ls_iterations, tolerance, cone, impratio,
         noslip_iterations: mjOption (noslip removes the slow creep of soft friction).

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .config import RunConfig, from_dict, load_toml, to_toml
+from .config import RunConfig, from_stored, load_toml, to_toml
 
 SUMMARY = "summary.json"
 TIMESERIES = "timeseries.npz"
@@ -72,7 +72,7 @@ def prepare_out(out: str | Path, cfg: RunConfig, *, force: bool = False) -> str:
         why = f"it has {', '.join(present)} but no {CONFIG}"
     else:
         try:
-            old = from_dict(load_toml(out / CONFIG))
+            old = from_stored(load_toml(out / CONFIG))
         except ValueError as exc:
             why = f"its {CONFIG} cannot be read ({' '.join(str(exc).split())})"
         else:
@@ -121,6 +121,6 @@ def load_timeseries(path: str | Path) -> dict[str, np.ndarray]:
 def load_run(folder: str | Path) -> tuple[RunConfig, dict, dict[str, np.ndarray]]:
     """(config, summary, timeseries) of a saved run folder."""
     folder = Path(folder)
-    cfg = from_dict(load_toml(folder / CONFIG))
+    cfg = from_stored(load_toml(folder / CONFIG))
     summary = json.loads((folder / SUMMARY).read_text())
     return cfg, summary, load_timeseries(folder)
