@@ -1,0 +1,71 @@
+"""Probe: how large the two detectors' signals are on the plane and on the pole.
+
+The environment switch (A+C at beta 2.5 with legs 1.5: retrograde walking, peristaltic
+climbing) needs the angle detector A_i (right minus left actuator lengths, SPEC §4) to
+win on the plane and the contraction detector C_i (behind minus front) on the pole. This
+prints, per setting and environment, over seeds: the std of A_i and C_i over the last
+10 s (all segments), the mean tanh(gamma N) of the feet in contact (the contraction the
+feet command) and the gaits.
+
+    nice python calibration/probes/detector_amplitude.py --seeds 4 \\
+        [--config FILE.toml] [--set physics.link_yaw_scale=0.35 ...] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+
+from centipede import load_toml, resolve, sim
+from centipede.calibrate.space import nest
+
+CONDITIONS = {
+    "walk": dict(variant="A+C", beta=2.5, leg_length=1.5),
+    "climb": dict(variant="A+C", beta=2.5, leg_length=1.5, scenario="climb", incline=90.0),
+}
+
+
+def detectors(ts: dict, gamma: float, last: int = 500) -> tuple[float, float, float]:
+    """(std of A_i, std of C_i, mean tanh(gamma N) in contact) over the last steps."""
+    left, right = ts["actuator_length_left"], ts["actuator_length_right"]
+    one = np.ones((left.shape[0], 1))                     # a missing neighbour: length 1
+    lp, rp = np.hstack([one, left, one]), np.hstack([one, right, one])
+    a = (rp[:, :-1] + rp[:, 1:]) - (lp[:, :-1] + lp[:, 1:])
+    c = (lp[:, :-1] + rp[:, :-1]) - (lp[:, 1:] + rp[:, 1:])
+    f = np.hstack([ts["foot_force_left"], ts["foot_force_right"]])[-last:]
+    pressed = f[f > 0]
+    return (float(a[-last:].std()), float(c[-last:].std()),
+            float(np.tanh(gamma * pressed).mean()) if pressed.size else 0.0)
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--seeds", type=int, default=4)
+    p.add_argument("--config", help="base config TOML (default: the defaults)")
+    p.add_argument("--set", nargs="*", default=[], metavar="SECTION.FIELD=VALUE",
+                   help="numeric overrides on top, e.g. physics.link_yaw_scale=0.35")
+    p.add_argument("--nthread", type=int, default=2)
+    a = p.parse_args(argv)
+    base = load_toml(a.config) if a.config else {}
+    over = nest({k: float(v) for k, v in (s.split("=", 1) for s in a.set)})
+    for sec, vals in over.items():
+        base.setdefault(sec, {}).update(vals)
+    for name, kw in CONDITIONS.items():
+        cfgs = [resolve(base, seed=s, **kw) for s in range(a.seeds)]
+        runs = sim.run_batch(cfgs, nthread=a.nthread)
+        vals = np.array([detectors(r.timeseries, cfgs[0].controller.gamma) for r in runs])
+        print(json.dumps({"config": a.config, "set": a.set, "condition": name,
+                          "seeds": a.seeds, "A_std": round(float(vals[:, 0].mean()), 4),
+                          "C_std": round(float(vals[:, 1].mean()), 4),
+                          "tanh_gamma_N": round(float(vals[:, 2].mean()), 3),
+                          "patterns": [r.summary["pattern"] or r.summary["status"]
+                                       for r in runs],
+                          "distance": round(float(np.mean([r.summary["distance"]
+                                                           for r in runs])), 1)}),
+              flush=True)
+
+
+if __name__ == "__main__":
+    main()
