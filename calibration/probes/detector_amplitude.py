@@ -40,16 +40,23 @@ def detectors(ts: dict, gamma: float, last: int = 500) -> tuple[float, float, fl
             float(np.tanh(gamma * pressed).mean()) if pressed.size else 0.0)
 
 
+def _value(text: str):
+    """A --set value: true/false or a number."""
+    return {"true": True, "false": False}.get(text.lower()) if text.lower() in (
+        "true", "false") else float(text)
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--seeds", type=int, default=4)
     p.add_argument("--config", help="base config TOML (default: the defaults)")
     p.add_argument("--set", nargs="*", default=[], metavar="SECTION.FIELD=VALUE",
-                   help="numeric overrides on top, e.g. physics.link_yaw_scale=0.35")
+                   help="overrides on top (numbers or true/false), e.g. "
+                   "physics.link_yaw_scale=0.35 controller.hold_force=true")
     p.add_argument("--nthread", type=int, default=2)
     a = p.parse_args(argv)
     base = load_toml(a.config) if a.config else {}
-    over = nest({k: float(v) for k, v in (s.split("=", 1) for s in a.set)})
+    over = nest({k: _value(v) for k, v in (s.split("=", 1) for s in a.set)})
     for sec, vals in over.items():
         base.setdefault(sec, {}).update(vals)
     for name, kw in CONDITIONS.items():
