@@ -31,11 +31,12 @@ BODY_MODELS = ("rigid", "segments", "mass_points")
 MODEL_VERSIONS = {"segments": 1, "mass_points": 1}
 # the physics each body model is calibrated with: the defaults of these Physics fields
 # (None there) per body model. rigid and mass_points keep the table's calibration
-# (docs/calibration.md); segments has its own (docs/body-models.md, "Calibrating the
-# segments body": trial 15 of calibration/studies/segments-legs)
+# (TABLE_PHYSICS, docs/calibration.md: every model's defaults until the segments body had
+# its own); segments has its own (docs/body-models.md, "Calibrating the segments body":
+# trial 15 of calibration/studies/segments-legs)
 TABLE_PHYSICS = {"hip_scale": 0.6, "knee_scale": 0.3, "contact_timeconst": 0.04,
-                  "contact_dampratio": 1.0, "damping_time": 0.05, "link_yaw_scale": 1.0,
-                  "leg_rot_scale": 1.0}
+                 "contact_dampratio": 1.0, "damping_time": 0.05, "link_yaw_scale": 1.0,
+                 "leg_rot_scale": 1.0}
 MODEL_PHYSICS = {
     "rigid": TABLE_PHYSICS,
     "mass_points": TABLE_PHYSICS,
