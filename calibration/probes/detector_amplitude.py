@@ -5,7 +5,8 @@ climbing) needs the angle detector A_i (right minus left actuator lengths, SPEC 
 win on the plane and the contraction detector C_i (behind minus front) on the pole. This
 prints, per setting and environment, over seeds: the std of A_i and C_i over the last
 10 s (all segments), the mean tanh(gamma N) of the feet in contact (the contraction the
-feet command) and the gaits.
+feet command), the share of feet in contact and the gaits (rows from before the
+share was printed lack it).
 
     nice python calibration/probes/detector_amplitude.py --seeds 4 \\
         [--config FILE.toml] [--set physics.link_yaw_scale=0.35 ...] [--json]
@@ -67,6 +68,8 @@ def main(argv=None) -> None:
                           "seeds": a.seeds, "A_std": round(float(vals[:, 0].mean()), 4),
                           "C_std": round(float(vals[:, 1].mean()), 4),
                           "tanh_gamma_N": round(float(vals[:, 2].mean()), 3),
+                          "feet_in_contact": round(float(np.mean(
+                              [r.summary["feet_in_contact"] for r in runs])), 3),
                           "patterns": [r.summary["pattern"] or r.summary["status"]
                                        for r in runs],
                           "distance": round(float(np.mean([r.summary["distance"]
