@@ -19,8 +19,9 @@ import json
 
 import numpy as np
 
-from centipede import load_toml, resolve, sim
-from centipede.calibrate.space import nest
+from probe_common import overrides
+
+from centipede import controller, load_toml, resolve, sim
 
 CONDITIONS = {
     "walk": dict(variant="A+C", beta=2.5, leg_length=1.5),
@@ -28,23 +29,17 @@ CONDITIONS = {
 }
 
 
-def detectors(ts: dict, gamma: float, last: int = 500) -> tuple[float, float, float]:
-    """(std of A_i, std of C_i, mean tanh(gamma N) in contact) over the last steps."""
-    left, right = ts["actuator_length_left"], ts["actuator_length_right"]
-    one = np.ones((left.shape[0], 1))                     # a missing neighbour: length 1
-    lp, rp = np.hstack([one, left, one]), np.hstack([one, right, one])
-    a = (rp[:, :-1] + rp[:, 1:]) - (lp[:, :-1] + lp[:, 1:])
-    c = (lp[:, :-1] + rp[:, :-1]) - (lp[:, 1:] + rp[:, 1:])
+def detectors(ts: dict, cfg, last: int = 500) -> tuple[float, float, float]:
+    """(std of A_i, std of C_i, mean tanh(gamma N) in contact) over the last steps, the
+    detectors as the controller computes them (controller.detectors, each recorded step
+    one batch row)."""
+    length = np.stack([ts["actuator_length_left"], ts["actuator_length_right"]], -1)[-last:]
+    p = np.repeat(controller.params([cfg]), len(length), axis=0)
+    a, c = controller.detectors(np.ascontiguousarray(length), p)
     f = np.hstack([ts["foot_force_left"], ts["foot_force_right"]])[-last:]
     pressed = f[f > 0]
-    return (float(a[-last:].std()), float(c[-last:].std()),
-            float(np.tanh(gamma * pressed).mean()) if pressed.size else 0.0)
-
-
-def _value(text: str):
-    """A --set value: true/false or a number."""
-    return {"true": True, "false": False}.get(text.lower()) if text.lower() in (
-        "true", "false") else float(text)
+    return (float(a.std()), float(c.std()),
+            float(np.tanh(cfg.controller.gamma * pressed).mean()) if pressed.size else 0.0)
 
 
 def main(argv=None) -> None:
@@ -57,13 +52,12 @@ def main(argv=None) -> None:
     p.add_argument("--nthread", type=int, default=2)
     a = p.parse_args(argv)
     base = load_toml(a.config) if a.config else {}
-    over = nest({k: _value(v) for k, v in (s.split("=", 1) for s in a.set)})
-    for sec, vals in over.items():
+    for sec, vals in overrides(a.set).items():
         base.setdefault(sec, {}).update(vals)
     for name, kw in CONDITIONS.items():
         cfgs = [resolve(base, seed=s, **kw) for s in range(a.seeds)]
         runs = sim.run_batch(cfgs, nthread=a.nthread)
-        vals = np.array([detectors(r.timeseries, cfgs[0].controller.gamma) for r in runs])
+        vals = np.array([detectors(r.timeseries, c) for r, c in zip(runs, cfgs)])
         print(json.dumps({"config": a.config, "set": a.set, "condition": name,
                           "seeds": a.seeds, "A_std": round(float(vals[:, 0].mean()), 4),
                           "C_std": round(float(vals[:, 1].mean()), 4),

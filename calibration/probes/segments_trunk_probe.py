@@ -23,22 +23,21 @@ from collections import Counter
 
 import numpy as np
 
-from centipede import load_toml, resolve, sim
+from centipede import load_toml, measures, resolve, sim
 from centipede.config import TABLE_PHYSICS
 from centipede.creature import table
 
 COLUMN = {"slide": 0, "sway": 1, "heave": 2, "roll": 3, "pitch": 4, "yaw": 5}
-CONDITIONS = {
-    "A b0 L6 direct": (dict(variant="A", beta=0.0, leg_length=6.0), "direct"),
-    "A+C b2.5 L1.5 retrograde": (dict(variant="A+C", beta=2.5, leg_length=1.5), "retrograde"),
-    "A b2 L3 retrograde": (dict(variant="A", beta=2.0, leg_length=3.0), "retrograde"),
-    "climb C b2.5 >= 3": (dict(scenario="climb", incline=90.0, leg_length=1.5, variant="C",
-                               beta=2.5), "climb"),
+CLIMB = dict(scenario="climb", incline=90.0, leg_length=1.5, beta=2.5)
+CONDITIONS = {         # run parameters and the rule of a hit (measures.shows)
+    "A b0 L6 direct": (dict(variant="A", beta=0.0, leg_length=6.0), "pattern:direct"),
+    "A+C b2.5 L1.5 retrograde": (dict(variant="A+C", beta=2.5, leg_length=1.5),
+                                 "pattern:retrograde"),
+    "A b2 L3 retrograde": (dict(variant="A", beta=2.0, leg_length=3.0), "pattern:retrograde"),
+    "climb C b2.5 >= 3": (dict(CLIMB, variant="C"), "climb>=3"),
     # the environment switch's climbing half, and A's climb (C must out-climb it)
-    "climb A+C b2.5 peristaltic": (dict(scenario="climb", incline=90.0, leg_length=1.5,
-                                        variant="A+C", beta=2.5), "in_phase|peristaltic"),
-    "climb A b2.5": (dict(scenario="climb", incline=90.0, leg_length=1.5, variant="A",
-                          beta=2.5), "climb"),
+    "climb A+C b2.5 peristaltic": (dict(CLIMB, variant="A+C"), "pattern:in_phase|peristaltic"),
+    "climb A b2.5": (dict(CLIMB, variant="A"), "climb>=3"),
 }
 
 
@@ -70,13 +69,10 @@ def main(argv=None):
         table.inter_segment = patched(a.dirs, scale)
         sim._compiled.cache_clear()
         for name in a.conditions:
-            over, ok = CONDITIONS[name]
+            over, rule = CONDITIONS[name]
             cfgs = [resolve(base, seed=s, duration=100.0, **over) for s in range(a.seeds)]
             runs = [r.summary for r in sim.run_batch(cfgs, nthread=a.nthread, record="tail")]
-            if ok == "climb":
-                hits = sum(s["status"] == "ok" and s["distance"] >= 3 for s in runs)
-            else:
-                hits = sum(str(s["pattern"]).startswith(tuple(ok.split("|"))) for s in runs)
+            hits = sum(measures.shows(rule, s) for s in runs)
             pats = Counter(s["pattern"] or s["status"] for s in runs)
             extra = {"config": a.config} if a.config else {}
             print(json.dumps({**extra, "dirs": a.dirs, "scale": scale, "condition": name,

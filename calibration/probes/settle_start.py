@@ -21,26 +21,28 @@ from collections import Counter
 import mujoco
 import numpy as np
 
-from centipede import names, resolve, sim
+from probe_common import compiled, runs_on
 
-CONDITIONS = {
-    "A+C b2.5 L1.5 retrograde": (dict(variant="A+C", beta=2.5, leg_length=1.5), "retrograde"),
-    "A b0 L6 direct": (dict(variant="A", beta=0.0, leg_length=6.0), "direct"),
-    "default walk": (dict(), ""),
+from centipede import measures, names, resolve, sim
+
+CONDITIONS = {         # run parameters and the rule of a hit (measures.shows; None: none)
+    "A+C b2.5 L1.5 retrograde": (dict(variant="A+C", beta=2.5, leg_length=1.5),
+                                 "pattern:retrograde"),
+    "A b0 L6 direct": (dict(variant="A", beta=0.0, leg_length=6.0), "pattern:direct"),
+    "default walk": (dict(), None),
 }
 LIFT, SETTLE_STEPS = 0.35, 20
 
 
-def settled(m: mujoco.MjModel, cfg) -> mujoco.MjModel:
-    """A copy of ``m`` whose qpos0 is the pose after the original's drop and settling."""
+def settled(m: mujoco.MjModel, lay, cfg) -> mujoco.MjModel:
+    """A copy of ``m`` (with its layout ``lay``) whose qpos0 is the pose after the
+    original's drop and settling."""
     out = m.__copy__()
     d = mujoco.MjData(out)
     adr = out.jnt_qposadr[out.joint(names.ROOT_JOINT).id]
     d.qpos[adr + 2] += LIFT
     n = cfg.body.segments
     ctrl = np.zeros((1, out.nu))
-    lay = sim._compiled(cfg.body, cfg.scenario, cfg.physics, cfg.sim.duration,
-                        cfg.sim.control_dt)[1]
     sim.actuate(ctrl, np.ones((1, n - 1, 2)), np.zeros((1, n, 2)), np.zeros((1, n, 2)),
                 sim.geometry([cfg], lay), sim.pack_indices(lay))
     d.ctrl[:] = ctrl[0]
@@ -55,24 +57,16 @@ def main(argv=None) -> None:
     p.add_argument("--seeds", type=int, default=10)
     p.add_argument("--conditions", nargs="+", default=list(CONDITIONS))
     a = p.parse_args(argv)
-    original = sim._compiled
     for name in a.conditions:
-        over, ok = CONDITIONS[name]
+        over, rule = CONDITIONS[name]
         cfgs = [resolve(seed=s, **over) for s in range(a.seeds)]
-        for start in ("runner", "settled"):
-            sim._compiled.cache_clear()
-            if start == "settled":
-                m, lay = original(cfgs[0].body, cfgs[0].scenario, cfgs[0].physics,
-                                  cfgs[0].sim.duration, cfgs[0].sim.control_dt)
-                patched = (settled(m, cfgs[0]), lay)
-                sim._compiled = lambda *args, _p=patched: _p
-            try:
+        m, lay = compiled(cfgs[0])
+        for start, model in (("runner", m), ("settled", settled(m, lay, cfgs[0]))):
+            with runs_on(model, lay):
                 runs = [r.summary for r in sim.run_batch(cfgs, nthread=2, record="tail")]
-            finally:
-                sim._compiled = original
             pats = Counter(s["pattern"] or s["status"] for s in runs)
             print(json.dumps({"condition": name, "start": start, "seeds": a.seeds,
-                              "hits": sum(bool(ok) and str(s["pattern"]).startswith(ok)
+                              "hits": sum(bool(rule) and measures.shows(rule, s)
                                           for s in runs),
                               "patterns": dict(pats),
                               "distance": round(float(np.mean([s["distance"] or 0

@@ -19,8 +19,9 @@ from collections import Counter
 
 import numpy as np
 
+from probe_common import compiled, overrides, runs_on
+
 from centipede import resolve, sim
-from centipede.calibrate.space import nest
 
 VARIANTS = ("A+C", "C", "A")
 
@@ -41,22 +42,14 @@ def main(argv=None) -> None:
     p.add_argument("--set", nargs="*", default=[], metavar="SECTION.FIELD=VALUE")
     p.add_argument("--seeds", type=int, default=4)
     a = p.parse_args(argv)
-    base = nest({k: float(v) for k, v in (s.split("=", 1) for s in a.set)})
-    original = sim._compiled
+    base = overrides(a.set)
     for mu in a.friction:
         for variant in VARIANTS:
             cfgs = [resolve(base, seed=s, scenario="climb", incline=90.0, leg_length=1.5,
                             beta=2.5, variant=variant) for s in range(a.seeds)]
-            c0 = cfgs[0]
-            sim._compiled.cache_clear()
-            m, lay = original(c0.body, c0.scenario, c0.physics, c0.sim.duration,
-                              c0.sim.control_dt)
-            patched = (with_trunk_friction(m, mu) if mu > 0 else m, lay)
-            sim._compiled = lambda *args, _p=patched: _p
-            try:
+            m, lay = compiled(cfgs[0])
+            with runs_on(with_trunk_friction(m, mu) if mu > 0 else m, lay):
                 runs = [r.summary for r in sim.run_batch(cfgs, nthread=2, record="tail")]
-            finally:
-                sim._compiled = original
             print(json.dumps({"set": a.set, "trunk_pole_friction": mu, "variant": variant,
                               "seeds": a.seeds,
                               "patterns": dict(Counter(s["pattern"] or s["status"]

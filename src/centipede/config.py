@@ -37,6 +37,7 @@ MODEL_VERSIONS = {"segments": 1, "mass_points": 1}
 TABLE_PHYSICS = {"hip_scale": 0.6, "knee_scale": 0.3, "contact_timeconst": 0.04,
                  "contact_dampratio": 1.0, "damping_time": 0.05, "link_yaw_scale": 1.0,
                  "leg_rot_scale": 1.0}
+MODEL_FIELDS = tuple(TABLE_PHYSICS)          # the Physics fields whose default is the model's
 MODEL_PHYSICS = {
     "rigid": TABLE_PHYSICS,
     "mass_points": TABLE_PHYSICS,
@@ -417,7 +418,7 @@ class Physics:
     def _opt(self, name: str, lo: float, hi: float, lo_open: bool = False) -> None:
         """Validate a number that may be None (the body model's default, MODEL_PHYSICS)."""
         value = getattr(self, name)
-        if value is not None or name not in MODEL_PHYSICS["segments"]:
+        if value is not None or name not in MODEL_FIELDS:
             _set(self, name, _num(f"physics.{name}", value, lo, hi, lo_open=lo_open))
 
     def for_model(self, body_model: str) -> "Physics":
@@ -460,8 +461,9 @@ class RunConfig:
 
     def key(self) -> str:
         """Content hash of the resolved config (seed included): a run's identity. Fields
-        in ADDED_LATER are left out while at their default, so that a run stored before
-        they existed keeps its key (it is the same run); so is a folded climbing start."""
+        in ADDED_LATER are left out while at the value every run had before they existed,
+        so that such a run keeps its key (it is the same run); so is a folded climbing
+        start."""
         d = self.to_dict()
         for sec, fields_ in ADDED_LATER.items():
             for name, before in fields_.items():

@@ -28,7 +28,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..config import CONNECTIONS, Body, ConfigError, _SECTIONS, from_dict, load_toml
+from ..config import (ADDED_LATER, CONNECTIONS, Body, ConfigError, _SECTIONS, from_dict,
+                      load_toml)
 
 SPACE_KEYS = ("parameters", "fixed", "enqueue_defaults", "enqueue")
 PARAM_KEYS = ("low", "high", "log", "int", "choices")
@@ -91,12 +92,12 @@ class Space:
 
     def fingerprint(self) -> str:
         """What a study records to recognise its space: its canonical form with the body
-        model made explicit (the default where the space does not fix one), except
-        "rigid", which every study made before the segments body was the default had
-        without saying so (those studies resume with "body.model" = "rigid" fixed)."""
+        model made explicit (the default where the space does not fix one), except the
+        model every study made before body.model existed had without saying so
+        (config.ADDED_LATER; those studies resume with it fixed), as in RunConfig.key."""
         d = self.to_dict()
         model = self.fixed.get("body.model", Body().model)
-        if model == "rigid":
+        if model == ADDED_LATER["body"]["model"]:
             d["fixed"].pop("body.model", None)
         else:
             d["fixed"]["body.model"] = model
@@ -244,8 +245,9 @@ def parse_space(data: Mapping[str, Any], *, path: str = "") -> Space:
     ed = data.get("enqueue_defaults", False)
     if not isinstance(ed, bool):
         raise ConfigError(f"{where}enqueue_defaults", f"must be true or false, got {ed!r}")
+    under = nest(fixed)                      # defaults depend on the fixed body model
     if ed:
-        enqueue.append({p.name: field_default(p.name, base=nest(fixed)) for p in params})
+        enqueue.append({p.name: field_default(p.name, base=under) for p in params})
     extra = data.get("enqueue", [])
     if not isinstance(extra, list) or not all(isinstance(e, Mapping) for e in extra):
         raise ConfigError(f"{where}enqueue", "must be an array of tables ([[enqueue]])")
@@ -254,7 +256,7 @@ def parse_space(data: Mapping[str, Any], *, path: str = "") -> Space:
         bad = sorted(set(e) - {p.name for p in params})
         if bad:
             raise ConfigError(f"{where}enqueue[{i}].{bad[0]}", "is not a searched parameter")
-        enqueue.append({p.name: e.get(p.name, field_default(p.name, base=nest(fixed)))
+        enqueue.append({p.name: e.get(p.name, field_default(p.name, base=under))
                         for p in params})
     for i, e in enumerate(enqueue):
         label = f"{where}enqueue_defaults" if ed and i == 0 else \

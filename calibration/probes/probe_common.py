@@ -1,0 +1,36 @@
+"""What several probes share: ``--set`` overrides and running the simulator on a compiled
+model a probe has changed (without changing the runner)."""
+
+from __future__ import annotations
+
+import contextlib
+
+from centipede import sim
+from centipede.calibrate.space import nest
+
+
+def overrides(pairs) -> dict:
+    """``["physics.link_yaw_scale=0.35", "controller.hold_force=true"]`` -> nested tables
+    (values: true/false or numbers)."""
+    def value(text: str):
+        low = text.lower()
+        return {"true": True, "false": False}[low] if low in ("true", "false") else float(text)
+    return nest({k: value(v) for k, v in (p.split("=", 1) for p in pairs)})
+
+
+def compiled(cfg):
+    """(model, layout) the runner compiles for ``cfg``."""
+    return sim._compiled(cfg.body, cfg.scenario, cfg.physics, cfg.sim.duration,
+                         cfg.sim.control_dt)
+
+
+@contextlib.contextmanager
+def runs_on(model, layout):
+    """Within the block, ``sim.run_batch`` steps this (model, layout) instead of the one
+    it would compile: every config of a batch must be the model's."""
+    original = sim._compiled
+    sim._compiled = lambda *args: (model, layout)
+    try:
+        yield
+    finally:
+        sim._compiled = original
