@@ -118,6 +118,21 @@ def test_a_world_does_not_depend_on_its_batch_mates():
     assert mixed[1].summary["distance"] == pytest.approx(alone.summary["distance"], rel=1e-3)
 
 
+def test_a_solver_mujoco_warp_lacks_is_refused_naming_the_field(tmp_path):
+    # PGS is a CPU solver only (mujoco_warp.SolverType: CG, Newton); asked of the warp
+    # backend it is one line naming physics.solver, before anything runs or is stored
+    from centipede import ConfigError
+    with pytest.raises(ConfigError, match=r"^physics\.solver: .*Newton, CG.*'PGS'"):
+        wb.run_batch([resolve({"physics": {"solver": "PGS"}}, duration=0.1)], device=DEVICE)
+    cfg = tmp_path / "pgs.toml"
+    cfg.write_text('[physics]\nsolver = "PGS"\n')
+    r = cli("sweep", "leg-length", "--backend", "warp", "--device", DEVICE, "--config",
+            str(cfg), "--store", str(tmp_path / "s.db"), "--quiet")
+    assert r.returncode == 2
+    assert r.stderr.strip().count("\n") == 0 and "physics.solver" in r.stderr
+    assert not (tmp_path / "s.db").exists()
+
+
 def test_groups_by_model():
     base = _walk(0, duration=1.0)
     cfgs = [base, base.replace(sim={"seed": 3}), _walk(0, duration=1.0, trunk_mass=1.2),

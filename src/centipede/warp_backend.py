@@ -41,7 +41,7 @@ import numpy as np
 
 from . import controller, sim
 from .config import RunConfig
-from .errors import UsageError
+from .errors import ConfigError, UsageError
 
 Result = sim.Result
 INSTALL = "pip install 'centipede[gpu]'"
@@ -100,6 +100,18 @@ def _native_stderr_muted():
     finally:
         os.dup2(saved, 2)
         os.close(saved)
+
+
+# the constraint solvers MuJoCo Warp has (mujoco_warp.SolverType): no PGS
+SOLVERS = ("Newton", "CG")
+
+
+def check_config(cfg: RunConfig) -> None:
+    """ConfigError naming the field where ``cfg`` asks for what MuJoCo Warp cannot do."""
+    if cfg.physics.solver not in SOLVERS:
+        raise ConfigError("physics.solver", f"must be one of {', '.join(SOLVERS)} with the "
+                          f"warp backend (MuJoCo Warp has no {cfg.physics.solver}), got "
+                          f"{cfg.physics.solver!r}")
 
 
 def check_device(device: str) -> str:
@@ -257,9 +269,11 @@ def run_batch(cfgs: Sequence[RunConfig], *, device: str = "cpu", record: str = "
         raise ValueError(f"record must be one of {sim.RECORD_CHOICES}")
     if worlds is not None and worlds < 1:
         raise ValueError("worlds must be >= 1")
+    cfgs = list(cfgs)
+    for c in cfgs:
+        check_config(c)
     _init()
     device = "cuda:0" if device == "cuda" else device
-    cfgs = list(cfgs)
     out: list = [None] * len(cfgs)
     for members, g in _groups(cfgs, device):
         steps, n = g.shape[0], g.shape[3]

@@ -78,7 +78,10 @@ def _base(args) -> dict | None:
         return None
     from ..config import load_toml, resolve
     base = load_toml(args.config)
-    resolve(base)                             # validate now: one line naming the field
+    cfg = resolve(base)                       # validate now: one line naming the field
+    if getattr(args, "backend", "cpu") == "warp":
+        from .. import warp_backend
+        warp_backend.check_config(cfg)
     return base
 
 
