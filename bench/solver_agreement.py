@@ -21,7 +21,7 @@ import time
 import mujoco
 import numpy as np
 
-from centipede import load_toml, model, resolve, sim
+from centipede import bench, load_toml, model, resolve, sim
 
 # (name, mjOption overrides): the default, the solver's other settings, and the
 # integrators MuJoCo offers besides "discrete"
@@ -63,10 +63,7 @@ def replay(cfg, controls: np.ndarray, options: dict) -> tuple[np.ndarray, dict]:
             mujoco.mj_step(m, d)
             qpos[n] = d.qpos
             n += 1
-    timers = {}
-    for name in ("STEP", "CONSTRAINT"):
-        tm = d.timer[int(getattr(mujoco.mjtTimer, f"mjTIMER_{name}"))]
-        timers[name.lower()] = tm.duration / max(tm.number, 1) * 1e6
+    timers = bench._profile(d)
     warnings = {mujoco.mjtWarning(i).name: int(w.number) for i, w in enumerate(d.warning)
                 if w.number}
     return qpos, {**timers, "warnings": warnings}
@@ -102,7 +99,7 @@ def main(argv=None) -> int:
     cfg = resolve(base, duration=a.duration)
     controls = sim.run_batch([cfg], record_controls=True)[0].controls
     ref, _ = replay(cfg, controls, REFERENCE)
-    rows, default = [], None
+    rows = []
     for name, options in SETTINGS:
         t0 = time.perf_counter()
         qpos, timers = replay(cfg, controls, options)
@@ -110,7 +107,8 @@ def main(argv=None) -> int:
         steps = [s for s in CHECK_STEPS if s <= len(qpos)]
         dev = {str(s): float(np.abs(qpos[s - 1] - ref[s - 1]).max()) for s in steps}
         finite = bool(np.isfinite(qpos).all())
-        default = qpos if default is None else default     # SETTINGS[0] is the default
+        if not options:                                     # SETTINGS[0]: the default
+            default = qpos
         same = bool(np.array_equal(qpos, default))
         rows.append({"setting": name, "options": {k: int(v) if not isinstance(v, float)
                                                   else v for k, v in options.items()},
@@ -121,7 +119,7 @@ def main(argv=None) -> int:
         print(f"{name:40s} {timers['step']:7.0f} us/step ({timers['constraint']:4.0f} "
               f"constraint) {cfg.sim.duration / wall:5.1f}x  max|dqpos| after "
               + ", ".join(f"{s}: {v:.1e}" for s, v in dev.items())
-              + ("  (bit-identical to the default)" if same and rows[1:] else "")
+              + ("  (bit-identical to the default)" if same and options else "")
               + ("" if not timers["warnings"] else f"  warnings {timers['warnings']}"))
     cross = cross_check(cfg, controls)
     if a.json:

@@ -20,8 +20,7 @@ def overrides(pairs) -> dict:
 
 def compiled(cfg):
     """(model, layout) the runner compiles for ``cfg``."""
-    return sim._compiled(cfg.body, cfg.scenario, cfg.physics, cfg.sim.duration,
-                         cfg.sim.control_dt)
+    return sim._models([cfg])[0]
 
 
 @contextlib.contextmanager

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import importlib.util
 import os
 import sys
@@ -40,7 +41,7 @@ import mujoco
 import numpy as np
 
 from . import controller, sim
-from .config import RunConfig
+from .config import SOLVERS, RunConfig
 from .errors import ConfigError, UsageError
 
 Result = sim.Result
@@ -102,14 +103,21 @@ def _native_stderr_muted():
         os.close(saved)
 
 
-# the constraint solvers MuJoCo Warp has (mujoco_warp.SolverType): no PGS
-SOLVERS = ("Newton", "CG")
+@functools.cache
+def _solvers() -> tuple[str, ...]:
+    """The config's solvers that MuJoCo Warp has (mujoco_warp.SolverType: no PGS)."""
+    _init()
+    import mujoco_warp as mjw
+    have = {int(s) for s in mjw.SolverType}
+    return tuple(s for s in SOLVERS
+                 if int(getattr(mujoco.mjtSolver, f"mjSOL_{s.upper()}")) in have)
 
 
 def check_config(cfg: RunConfig) -> None:
     """ConfigError naming the field where ``cfg`` asks for what MuJoCo Warp cannot do."""
-    if cfg.physics.solver not in SOLVERS:
-        raise ConfigError("physics.solver", f"must be one of {', '.join(SOLVERS)} with the "
+    solvers = _solvers()
+    if cfg.physics.solver not in solvers:
+        raise ConfigError("physics.solver", f"must be one of {', '.join(solvers)} with the "
                           f"warp backend (MuJoCo Warp has no {cfg.physics.solver}), got "
                           f"{cfg.physics.solver!r}")
 
@@ -272,7 +280,6 @@ def run_batch(cfgs: Sequence[RunConfig], *, device: str = "cpu", record: str = "
     cfgs = list(cfgs)
     for c in cfgs:
         check_config(c)
-    _init()
     device = "cuda:0" if device == "cuda" else device
     out: list = [None] * len(cfgs)
     for members, g in _groups(cfgs, device):
