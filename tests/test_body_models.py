@@ -431,6 +431,35 @@ def test_hold_force_changes_the_run_but_not_the_recorded_force_sign():
     assert (b.timeseries["foot_force_left"] == 0).any()
 
 
+@pytest.mark.parametrize("body_model", ["segments", "rigid"])
+def test_foot_pressure_sensor_reads_the_normal_force_alone(body_model):
+    """body.foot_sensor "pressure": each foot's N is the sum of its contacts' normal
+    forces (mj_contactForce's first component), against the net force's magnitude of
+    "contact"; the store keys differ (the default keeps its key: ADDED_LATER's test).""" 
+    cfg = resolve({"body": {"model": body_model, "foot_sensor": "pressure"}})
+    m, lay = model.build(cfg)
+    d = mujoco.MjData(m)
+    d.ctrl[lay.hip_ctrl.ravel()] = 0.3          # press and drag the feet a little
+    for _ in range(40):
+        mujoco.mj_step(m, d)
+    feet = {int(g): (i, s) for (i, s), g in np.ndenumerate(lay.foot_geom)}
+    normal, total = np.zeros(lay.foot_geom.shape), np.zeros(lay.foot_geom.shape + (3,))
+    f = np.zeros(6)
+    for c in range(d.ncon):
+        con = d.contact[c]
+        for g in (con.geom1, con.geom2):
+            if g in feet:
+                mujoco.mj_contactForce(m, d, c, f)
+                normal[feet[g]] += f[0]
+                total[feet[g]] += con.frame.reshape(3, 3).T @ f[:3]
+    read = np.linalg.norm(lay.foot_forces(d.sensordata), axis=-1)
+    assert (normal > 0).sum() >= 4
+    np.testing.assert_allclose(read, normal, rtol=1e-6, atol=1e-9)
+    # friction makes the net force larger than the normal force where a foot drags
+    assert (np.linalg.norm(total, axis=-1) > 1.01 * normal).any()
+    assert cfg.key() != resolve({"body": {"model": body_model}}).key()
+
+
 def test_a_batch_does_not_mix_body_models():
     with pytest.raises(ValueError, match="body model"):
         sim.run_batch([resolve(RIGID, duration=0.1), _cfg(duration=0.1)])

@@ -104,6 +104,20 @@ def test_config_file_and_controller_table(tmp_path):
     assert info["distance"] == ref["distance"]
 
 
+def test_foot_pressure_sensor_observed_and_reproduced(tmp_path):
+    # body.foot_sensor "pressure": the observation's foot force is the normal force in
+    # [..., 0] and zeros after it, and the paper's controller on it is the runner's
+    path = tmp_path / "run.toml"
+    path.write_text('[body]\nsegments = 6\nfoot_sensor = "pressure"\n[sim]\nduration = 2.0\n')
+    env = gym.make(WALK, config=str(path))
+    obs, _ = env.reset(seed=0)
+    for _ in range(20):
+        obs, *_ = env.step(env.action_space.sample() * 0)
+    assert (obs["foot_force"][..., 1:] == 0).all() and (obs["foot_force"][..., 0] > 0).any()
+    info, _ = episode(env, cg.PaperController(env), 0)
+    assert info["distance"] == centipede.simulate(str(path), seed=0).summary["distance"]
+
+
 def test_spaces_documented_and_bounded():
     env = gym.make(CLIMB, duration=1.0, **HOLDS)
     u = env.unwrapped

@@ -93,6 +93,25 @@ def test_the_compliant_bodies_run(body):
             assert np.abs(lw - lc).max() < 0.03, (side, lw, lc)
 
 
+def test_the_foot_pressure_sensor_reads_as_on_the_cpu():
+    # body.foot_sensor "pressure": one touch value per foot, its other two components
+    # absent (-1 in the layout, read as 0 by both engines). Measured on the CPU device
+    # (1 s, seeds 0-1): mean recorded foot force 5.82 / 5.84 on warp against 5.71 / 5.70
+    # on the CPU engine (the net contact force: 13.9 / 13.4 against 14.2 / 13.4). Row by
+    # row the engines differ in the first steps either way (warp's first rows already
+    # hold contact), so the means are compared.
+    cs = [resolve({"body": {"foot_sensor": "pressure"}}, duration=1.0, seed=s)
+          for s in range(2)]
+    warp = wb.run_batch(cs, device=DEVICE)
+    cpu = sim.run_batch(cs, record="tail")
+    for a, b in zip(warp, cpu):
+        assert a.summary["status"] == b.summary["status"] == "ok"
+        assert a.summary["distance"] == pytest.approx(b.summary["distance"], rel=0.25)
+        fw, fc = a.timeseries["foot_force_left"], b.timeseries["foot_force_left"]
+        assert fc.mean() > 1.0
+        assert fw.mean() == pytest.approx(fc.mean(), rel=0.10)
+
+
 def test_a_world_does_not_depend_on_its_batch_mates():
     # leg lengths 1.5 and 3.0 share one device model (per-world body_pos, geom_size, ...)
     a = _walk(0, duration=1.0, leg_length=1.5)

@@ -40,6 +40,8 @@ f64 = wp.float64
 
 @wp.func
 def sd(s: wp.array2d(dtype=wp.float32), w: int, i: int) -> wp.float64:
+    if i < 0:  # a foot pressure sensor's missing components (sim.sensed)
+        return wp.float64(0.0)
     return wp.float64(s[w, i])
 
 

@@ -25,6 +25,7 @@ INTEGRATORS = ("discrete", "implicitfast", "implicit", "euler")
 SOLVERS = ("Newton", "CG", "PGS")
 CONES = ("elliptic", "pyramidal")
 BODY_MODELS = ("rigid", "segments", "mass_points")
+FOOT_SENSORS = ("contact", "pressure")
 # version of the physics code that builds and steps each body model: part of a run's key
 # (RunConfig.key) for every model but "rigid" (whose stored runs predate it), so runs of
 # different bodies or code never mix in one store; bump it when a model's physics changes
@@ -125,6 +126,10 @@ class Body:
     link_rotation: segments model: how an inter-segment link's rotational spring reaches
         the rigid octahedra: "series" (through its points' in-segment rotational springs,
         in series) or "direct" (as if its points turned with their segments).
+    foot_sensor: what a foot's N is: "contact" (SPEC §4: the magnitude of the net
+        contact force, normal and friction) or "pressure" (the normal force alone, a
+        touch sensor: the paper's "pressure sensor"; PhysX's contact reports carry the
+        normal impulses only).
     """
 
     segments: int = 12
@@ -150,6 +155,7 @@ class Body:
     model: str = "segments"
     category4: str = "paper"
     link_rotation: str = "series"
+    foot_sensor: str = "contact"
 
     def __post_init__(self):
         n = _num("body.segments", self.segments, 3, 64, integer=True)
@@ -175,6 +181,7 @@ class Body:
         _choice("body.model", self.model, BODY_MODELS)
         _choice("body.category4", self.category4, ("paper", "code"))
         _choice("body.link_rotation", self.link_rotation, ("series", "direct"))
+        _choice("body.foot_sensor", self.foot_sensor, FOOT_SENSORS)
 
     @property
     def leg_lengths(self) -> tuple[float, ...]:
@@ -504,7 +511,8 @@ _SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim"
 # became the default, so a rigid run keeps its key and a segments run names its model
 ADDED_LATER = {"physics": {"pole_timeconst": 0.03, "pole_dampratio": 1.0,
                            "link_yaw_scale": 1.0, "leg_rot_scale": 1.0},
-               "body": {"model": "rigid", "category4": "paper", "link_rotation": "series"},
+               "body": {"model": "rigid", "category4": "paper", "link_rotation": "series",
+                        "foot_sensor": "contact"},
                "controller": {"hold_force": False}}
 
 

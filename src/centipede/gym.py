@@ -122,7 +122,7 @@ def _observe(sd, alen, avel, xpos, xquat, length_ix, force_ix, legs, segs, t):
                 if i < n - 1:
                     ml[b, i, s] = sd[b, length_ix[i, s]]
                 for d in range(3):
-                    ff[b, i, s, d] = sd[b, force_ix[i, s, d]]
+                    ff[b, i, s, d] = sim.sensed(sd, b, force_ix[i, s, d])
                 for j in range(2):
                     la[b, i, s, j] = alen[b, legs[i, s, j]]
                     lv[b, i, s, j] = avel[b, legs[i, s, j]]
@@ -497,7 +497,7 @@ class _Worlds:
         return s
 
     def foot_force(self, i: int) -> np.ndarray:
-        return np.linalg.norm(self.sd[i, self.lay.foot_force], axis=-1)
+        return np.linalg.norm(self.lay.foot_forces(self.sd[i]), axis=-1)
 
 
 def _one(arrays: Mapping[str, np.ndarray], i: int) -> dict:
@@ -516,7 +516,8 @@ class CentipedeEnv(gymnasium.Env):
 
     Observation (Dict, float64; N segments, last axis of legs (left, right)):
       muscle_length (N-1, 2) measured length of each muscle (tendon) between segments;
-      foot_force (N, 2, 3) net contact force on each foot, world frame;
+      foot_force (N, 2, 3) net contact force on each foot, world frame (with
+      body.foot_sensor "pressure": its normal force in [..., 0], zeros after it);
       leg_angle, leg_velocity (N, 2, 2) leg-yaw and foot-roll joint angle (rad) and
       velocity (rad/s), [..., 0] yaw, [..., 1] roll; trunk_position (N, 3) and
       trunk_orientation (N, 4, unit quaternion w x y z) of each segment body;

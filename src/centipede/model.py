@@ -73,7 +73,8 @@ class Layout:
     """Index arrays into a compiled model's data, built once from element names.
 
     N segments; the last axis is the side (left, right) where it applies.
-    foot_force (N, 2, 3): sensordata indices of each foot's net contact force;
+    foot_force (N, 2, 3): sensordata indices of each foot's net contact force (with
+    body.foot_sensor "pressure": its normal force, then -1 twice: components read as 0);
     muscle_length (N-1, 2): sensordata index of each muscle's length;
     front, back (N, 3): sensordata indices of each segment's front/back point sites;
     slide_ctrl, yaw_ctrl (N-1,): ctrl indices of each connection's two muscle drives
@@ -103,6 +104,12 @@ class Layout:
     foot_geom: np.ndarray
     segment_body: np.ndarray
 
+    def foot_forces(self, sensordata: np.ndarray) -> np.ndarray:
+        """Each foot's force vector (..., N, 2, 3) from sensordata (..., nsensordata):
+        the components foot_force names, 0 where it has none (a pressure sensor's)."""
+        ix = self.foot_force
+        return np.where(ix >= 0, sensordata[..., ix], 0.0)
+
     @classmethod
     def of(cls, model: mujoco.MjModel, segments: int) -> "Layout":
         n, sides = segments, names.SIDES
@@ -110,6 +117,10 @@ class Layout:
         def sens(name):
             s = model.sensor(name)
             return np.arange(s.adr[0], s.adr[0] + s.dim[0])
+
+        def force3(name):  # (3,): a pressure sensor's one value, then -1: no component
+            ix = sens(name)
+            return np.concatenate([ix, np.full(3 - len(ix), -1, dtype=ix.dtype)])
 
         def act(name):
             return model.actuator(name).id
@@ -134,7 +145,8 @@ class Layout:
 
         return cls(
             segments=n,
-            foot_force=np.array([[sens(names.foot(i, s)) for s in sides] for i in range(n)]),
+            foot_force=np.array([[force3(names.foot(i, s)) for s in sides]
+                                 for i in range(n)]),
             muscle_length=np.array([[sens(names.muscle(k, s))[0] for s in sides]
                                     for k in range(n - 1)]),
             front=np.array([sens(names.point_sensor(i, "front")) for i in range(n)]),

@@ -49,8 +49,13 @@ def knee(i: int, side: str) -> str:
 
 
 def foot(i: int, side: str) -> str:
-    """Foot sphere geom and its contact-force sensor."""
+    """Foot sphere geom and its contact-force (or pressure) sensor."""
     return f"seg{i:02d}_{side}_foot"
+
+
+def foot_zone(i: int, side: str) -> str:
+    """The site around a foot whose contacts its pressure (touch) sensor sums."""
+    return f"seg{i:02d}_{side}_foot_zone"
 
 
 def point_sensor(i: int, where: str) -> str:

@@ -149,6 +149,12 @@ def norm3(fx, fy, fz):
 
 
 @njit(cache=True)
+def sensed(sd, b, j):
+    """sensordata[b, j], 0 where j < 0 (a foot pressure sensor's missing components)."""
+    return sd[b, j] if j >= 0 else 0.0
+
+
+@njit(cache=True)
 def _sense(sd, ix, force, length):
     """Foot-force magnitudes (B, N, 2) and muscle lengths (B, N-1, 2) from sensordata,
     written into ``force`` and ``length``: what the controller reads."""
@@ -156,8 +162,8 @@ def _sense(sd, ix, force, length):
         for i in range(force.shape[1]):
             for s in range(2):
                 c = IX_FOOT + 3 * s
-                force[b, i, s] = norm3(sd[b, ix[i, c]], sd[b, ix[i, c + 1]],
-                                       sd[b, ix[i, c + 2]])
+                force[b, i, s] = norm3(sensed(sd, b, ix[i, c]), sensed(sd, b, ix[i, c + 1]),
+                                       sensed(sd, b, ix[i, c + 2]))
         for j in range(length.shape[1]):
             for s in range(2):
                 length[b, j, s] = sd[b, ix[j, IX_LEN + s]]
@@ -387,7 +393,7 @@ def _run_batch(cfgs, nthread, record, frame_rate, record_controls) -> list[Resul
                 frames["k"].append(k)
                 frames["qpos"].append(qpos.copy())
                 frames["foot_force"].append(
-                    np.linalg.norm(sensordata[:, lay.foot_force], axis=-1))
+                    np.linalg.norm(lay.foot_forces(sensordata), axis=-1))
         row = k % rec.size               # a ring: the last rows before any stop are kept
         _tick(k, row, sensordata, ctrl, state.theta, state.history, state.total, state.held,
               p, geo, ix, rec.buf)

@@ -460,7 +460,7 @@ class Live:
 
     def foot_force(self) -> np.ndarray:
         """(N, 2) contact-force magnitude of each foot, as the controller reads it."""
-        return np.linalg.norm(self.data.sensordata[self.layout.foot_force], axis=-1)
+        return np.linalg.norm(self.layout.foot_forces(self.data.sensordata), axis=-1)
 
     def step(self) -> None:
         import mujoco

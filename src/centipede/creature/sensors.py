@@ -12,6 +12,11 @@ def build(spec: mujoco.MjSpec, cfg) -> None:
     n = cfg.body.segments
     for i in range(n):
         for side in names.SIDES:
+            if cfg.body.foot_sensor == "pressure":
+                spec.add_sensor(name=names.foot(i, side), type=mujoco.mjtSensor.mjSENS_TOUCH,
+                                objtype=mujoco.mjtObj.mjOBJ_SITE,
+                                objname=names.foot_zone(i, side))
+                continue
             spec.add_sensor(name=names.foot(i, side), type=mujoco.mjtSensor.mjSENS_CONTACT,
                             objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=names.foot(i, side),
                             intprm=(2, 3, 1))  # data=force, reduce=netforce, num=1
