@@ -11,10 +11,15 @@ from centipede.calibrate.space import nest
 
 def overrides(pairs) -> dict:
     """``["physics.link_yaw_scale=0.35", "controller.hold_force=true"]`` -> nested tables
-    (values: true/false or numbers)."""
+    (values: true/false, numbers or words)."""
     def value(text: str):
         low = text.lower()
-        return {"true": True, "false": False}[low] if low in ("true", "false") else float(text)
+        if low in ("true", "false"):
+            return low == "true"
+        try:
+            return float(text)
+        except ValueError:
+            return text           # a choice, e.g. body.foot_sensor=pressure
     return nest({k: value(v) for k, v in (p.split("=", 1) for p in pairs)})
 
 

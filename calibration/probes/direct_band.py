@@ -1,0 +1,149 @@
+"""Where A's direct waves end in β: the walking runs that decide findings 1.3, 1.4, 1.7 and
+1.9 of the reproduction (docs/reproduction/REPORT.md).
+
+The paper finds A's direct waves up to β ≈ 1.5 with long legs, walking drastically slower
+than the retrograde waves above them. The default segments body shows them only up to
+β 0.4. This probe runs A with long legs at low and middle β (and two control conditions:
+A β 2.2 legs 3, which should stay retrograde, and A β 0 legs 6, direct) for a config with
+overrides, and prints per condition the patterns over seeds, the mean distance and the
+mean IPD (negative: retrograde, positive: direct), so that a physics lever's effect on
+the direct band is measured before it goes into a calibration.
+
+    nice python calibration/probes/direct_band.py run --label default --seeds 0-2
+    nice python calibration/probes/direct_band.py run --label yaw0.5 \\
+        --set physics.link_yaw_scale=0.48
+    python calibration/probes/direct_band.py table
+
+Output: one JSON line per run in direct_band.jsonl (label, overrides, condition, seed,
+pattern, distance, ipd_mean, ipd_std, undulation_mean, the run's key); a (label,
+condition, seed) already stored with the same key is not run again.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from centipede import config, sim
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from probe_common import overrides  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+RESULTS = HERE / "direct_band.jsonl"
+
+# (name, variant, beta, leg length)
+CONDITIONS = [
+    ("A_b0.4_L6.5", "A", 0.4, 6.5), ("A_b0.9_L6.5", "A", 0.9, 6.5), ("A_b1.3_L6.5", "A", 1.3, 6.5),
+    ("A_b0.4_L8.75", "A", 0.4, 8.75), ("A_b0.9_L8.75", "A", 0.9, 8.75),
+    ("A_b1.3_L8.75", "A", 1.3, 8.75),
+    ("A_b0_L6", "A", 0.0, 6.0),          # control: direct (scorecard)
+    ("A_b2.2_L3", "A", 2.2, 3.0),        # control: retrograde (scorecard: β 2)
+]
+
+
+def _seeds(text: str) -> list[int]:
+    lo, _, hi = text.partition("-")
+    return list(range(int(lo), int(hi or lo) + 1))
+
+
+def _base(args) -> dict:
+    base = config.load_toml(Path(args.config)) if args.config else {}
+    def merge(into: dict, new: dict) -> None:
+        for k, v in new.items():
+            if isinstance(v, dict) and isinstance(into.get(k), dict):
+                merge(into[k], v)
+            else:
+                into[k] = v
+    merge(base, overrides(args.set))
+    return base
+
+
+def cmd_run(args) -> None:
+    base = _base(args)
+    done = set()
+    if RESULTS.exists():
+        for line in RESULTS.read_text().splitlines():
+            r = json.loads(line)
+            done.add((r["label"], r["condition"], r["seed"], r["key"]))
+    todo = []
+    for name, variant, beta, leg in CONDITIONS:
+        if args.conditions and name not in args.conditions:
+            continue
+        for seed in _seeds(args.seeds):
+            cfg = config.resolve(base, variant=variant, beta=beta, leg_length=leg,
+                                 seed=seed, duration=args.duration)
+            if (args.label, name, seed, cfg.key()) not in done:
+                todo.append((name, seed, cfg))
+    if not todo:
+        return
+    res = sim.run_batch([c for _, _, c in todo], nthread=args.nthread, record="tail")
+    with RESULTS.open("a") as fh:
+        for (name, seed, cfg), r in zip(todo, res):
+            s = r.summary
+            fh.write(json.dumps({
+                "label": args.label, "set": args.set, "config": args.config,
+                "condition": name, "seed": seed, "status": s["status"],
+                "pattern": s["pattern"], "distance": s["distance"],
+                "ipd_mean": s.get("ipd_mean"), "ipd_std": s.get("ipd_std"),
+                "undulation_mean": s.get("undulation_mean"), "key": cfg.key()}) + "\n")
+
+
+def _short(p: str | None) -> str:
+    return {"not_converged": "nc", None: "-"}.get(p, (p or "-").replace("retrograde", "retro")
+                                                  .replace("_low", "L").replace("_high", "H"))
+
+
+def cmd_table(args) -> None:
+    rows = [json.loads(x) for x in RESULTS.read_text().splitlines()] if RESULTS.exists() else []
+    by = defaultdict(list)
+    labels = []
+    for r in rows:
+        if r["label"] not in labels:
+            labels.append(r["label"])
+        by[(r["label"], r["condition"])].append(r)
+    names = [c[0] for c in CONDITIONS]
+    print("| setting | " + " | ".join(names) + " |")
+    print("|---|" + "---|" * len(names))
+    for lab in labels:
+        cells = []
+        for n in names:
+            rs = by.get((lab, n), [])
+            if not rs:
+                cells.append("")
+                continue
+            pats = Counter(_short(r["pattern"] or r["status"]) for r in rs)
+            dist = np.mean([r["distance"] for r in rs if r["distance"] is not None])
+            ipd = np.mean([r["ipd_mean"] for r in rs if r["ipd_mean"] is not None])
+            cells.append(" ".join(f"{k} {v}" for k, v in pats.most_common())
+                         + f", {dist:.0f}, ipd {ipd:+.2f}")
+        print(f"| {lab} | " + " | ".join(cells) + " |")
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="simulate the missing runs of one setting")
+    r.add_argument("--label", required=True, help="the setting's name in the table")
+    r.add_argument("--config", help="a config TOML under the overrides")
+    r.add_argument("--set", nargs="*", default=[], help="table.field=value overrides")
+    r.add_argument("--seeds", default="0-2", help="first-last")
+    r.add_argument("--conditions", nargs="*", help="a subset of the conditions")
+    r.add_argument("--duration", type=float, default=100.0)
+    r.add_argument("--nthread", type=int, default=2)
+    sub.add_parser("table", help="print the table (markdown)")
+    args = p.parse_args(argv)
+    if args.cmd == "run":
+        cmd_run(args)
+    else:
+        cmd_table(args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
