@@ -20,16 +20,13 @@ from pathlib import Path
 
 import numpy as np
 
+from probe_common import seed_range
+
 from centipede import config, measures, sim
 
 HERE = Path(__file__).resolve().parent
 CONFIG = HERE / "body_scorecard.toml"
 RESULTS = HERE / "body_scorecard.jsonl"
-
-
-def _seeds(text: str) -> list[int]:
-    lo, _, hi = text.partition("-")
-    return list(range(int(lo), int(hi or lo) + 1))
 
 
 def _cfg(spec: dict, variant: str, cond: str, seed: int) -> config.RunConfig:
@@ -83,7 +80,7 @@ def cmd_run(args, spec) -> None:
     conds = args.conditions or list(spec["conditions"])
     for variant in args.variants:
         for cond in conds:
-            seeds = [s for s in _seeds(args.seeds) if (variant, cond, s) not in done]
+            seeds = [s for s in seed_range(args.seeds) if (variant, cond, s) not in done]
             if not seeds:
                 continue
             cfgs = [_cfg(spec, variant, cond, s) for s in seeds]

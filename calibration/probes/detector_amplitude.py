@@ -19,9 +19,9 @@ import json
 
 import numpy as np
 
-from probe_common import overrides
+from probe_common import base
 
-from centipede import controller, load_toml, resolve, sim
+from centipede import controller, resolve, sim
 
 CONDITIONS = {
     "walk": dict(variant="A+C", beta=2.5, leg_length=1.5),
@@ -51,11 +51,9 @@ def main(argv=None) -> None:
                    "physics.link_yaw_scale=0.35 controller.hold_force=true")
     p.add_argument("--nthread", type=int, default=2)
     a = p.parse_args(argv)
-    base = load_toml(a.config) if a.config else {}
-    for sec, vals in overrides(a.set).items():
-        base.setdefault(sec, {}).update(vals)
+    tables = base(a.config, a.set)
     for name, kw in CONDITIONS.items():
-        cfgs = [resolve(base, seed=s, **kw) for s in range(a.seeds)]
+        cfgs = [resolve(tables, seed=s, **kw) for s in range(a.seeds)]
         runs = sim.run_batch(cfgs, nthread=a.nthread)
         vals = np.array([detectors(r.timeseries, c) for r, c in zip(runs, cfgs)])
         print(json.dumps({"config": a.config, "set": a.set, "condition": name,

@@ -29,10 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-from centipede import config, sim
+from probe_common import base, seed_range
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from probe_common import overrides  # noqa: E402
+from centipede import config, sim
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "direct_band.jsonl"
@@ -47,25 +46,8 @@ CONDITIONS = [
 ]
 
 
-def _seeds(text: str) -> list[int]:
-    lo, _, hi = text.partition("-")
-    return list(range(int(lo), int(hi or lo) + 1))
-
-
-def _base(args) -> dict:
-    base = config.load_toml(Path(args.config)) if args.config else {}
-    def merge(into: dict, new: dict) -> None:
-        for k, v in new.items():
-            if isinstance(v, dict) and isinstance(into.get(k), dict):
-                merge(into[k], v)
-            else:
-                into[k] = v
-    merge(base, overrides(args.set))
-    return base
-
-
 def cmd_run(args) -> None:
-    base = _base(args)
+    tables = base(args.config, args.set)
     done = set()
     if RESULTS.exists():
         for line in RESULTS.read_text().splitlines():
@@ -75,8 +57,8 @@ def cmd_run(args) -> None:
     for name, variant, beta, leg in CONDITIONS:
         if args.conditions and name not in args.conditions:
             continue
-        for seed in _seeds(args.seeds):
-            cfg = config.resolve(base, variant=variant, beta=beta, leg_length=leg,
+        for seed in seed_range(args.seeds):
+            cfg = config.resolve(tables, variant=variant, beta=beta, leg_length=leg,
                                  seed=seed, duration=args.duration)
             if (args.label, name, seed, cfg.key()) not in done:
                 todo.append((name, seed, cfg))
@@ -94,9 +76,11 @@ def cmd_run(args) -> None:
                 "undulation_mean": s.get("undulation_mean"), "key": cfg.key()}) + "\n")
 
 
-def _short(p: str | None) -> str:
-    return {"not_converged": "nc", None: "-"}.get(p, (p or "-").replace("retrograde", "retro")
-                                                  .replace("_low", "L").replace("_high", "H"))
+def _short(p: str) -> str:
+    """retrograde_high -> retroH, not_converged -> nc (a status passes through)."""
+    if p == "not_converged":
+        return "nc"
+    return p.replace("retrograde", "retro").replace("_low", "L").replace("_high", "H")
 
 
 def cmd_table(args) -> None:

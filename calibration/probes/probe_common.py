@@ -4,8 +4,9 @@ model a probe has changed (without changing the runner)."""
 from __future__ import annotations
 
 import contextlib
+from pathlib import Path
 
-from centipede import sim
+from centipede import config, sim
 from centipede.calibrate.space import nest
 
 
@@ -21,6 +22,20 @@ def overrides(pairs) -> dict:
         except ValueError:
             return text           # a choice, e.g. body.foot_sensor=pressure
     return nest({k: value(v) for k, v in (p.split("=", 1) for p in pairs)})
+
+
+def base(config_path, pairs) -> dict:
+    """A config TOML's tables (none: {}) with ``--set`` overrides merged in, nested
+    tables field by field (``body.body_active.linear_k=750`` keeps the group's other
+    values)."""
+    tables = config.load_toml(Path(config_path)) if config_path else {}
+    return config._merge(tables, overrides(pairs))
+
+
+def seed_range(text: str) -> list[int]:
+    """``"0-9"`` -> seeds 0..9; ``"3"`` -> [3]."""
+    lo, _, hi = text.partition("-")
+    return list(range(int(lo), int(hi or lo) + 1))
 
 
 def compiled(cfg):

@@ -94,12 +94,6 @@ def build(spec: mujoco.MjSpec, seg, i: int, side: str, sign: float, leg: float, 
                     pos=(0, sign * lower, 0), size=(r, 0, 0), rgba=FOOT_RGBA,
                     friction=(body.foot_friction, 0.005, 0.0001), **foot_contact,
                     **CREATURE_GEOM)
-    if body.foot_sensor == "pressure":
-        # a touch sensor sums the normal forces of the contacts inside this zone: the
-        # foot sphere's (its contact points lie within its radius)
-        knee_b.add_site(name=names.foot_zone(i, side), type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                        pos=(0, sign * lower, 0), size=(1.25 * r, 0, 0), group=5,
-                        rgba=(0, 0, 0, 0))
     _servo(spec, hip, hip_kp, 0.0)
     # the foot presses with at most foot_force_max: a torque limit at the knee
     _servo(spec, knee, knee_kp, phys.foot_force_max * lower)
