@@ -180,8 +180,9 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
     if space["fixed"]:
         L += ["", "Fixed: " + ", ".join(f"`{k}` = {v}" for k, v in space["fixed"].items())]
     L += ["", "## Targets", "",
-          f"Each target is scored on the nominal physics and perturbed ({_physics_text(targets)}); "
-          f"see docs/calibration-tool.md for the formula (nominal weight "
+          (f"Each target is scored on the nominal physics and perturbed ({_physics_text(targets)}); "
+           if targets["perturbations"] else "Each target is scored on the nominal physics only; ")
+          + f"see docs/calibration-tool.md for the formula (nominal weight "
           f"{targets['nominal_weight']:g}).", "", "| target | weight | what |", "|---|---|---|"]
     L += [f"| {t['name']} | {t['weight']:g} | {t.get('what', '')} |".replace("|", "|")
           for t in targets["targets"]]
