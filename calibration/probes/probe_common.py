@@ -7,12 +7,12 @@ import contextlib
 from pathlib import Path
 
 from centipede import config, sim
-from centipede.calibrate.space import nest
+from centipede.calibrate.space import flatten, nest
 
 
-def overrides(pairs) -> dict:
-    """``["physics.link_yaw_scale=0.35", "controller.hold_force=true"]`` -> nested tables
-    (values: true/false, numbers or words)."""
+def _dotted(pairs) -> dict:
+    """``["physics.link_yaw_scale=0.35", "controller.hold_force=true"]`` -> dotted names
+    and values (true/false, numbers or words)."""
     def value(text: str):
         low = text.lower()
         if low in ("true", "false"):
@@ -21,15 +21,20 @@ def overrides(pairs) -> dict:
             return float(text)
         except ValueError:
             return text           # a choice, e.g. body.foot_sensor=pressure
-    return nest({k: value(v) for k, v in (p.split("=", 1) for p in pairs)})
+    return {k: value(v) for k, v in (p.split("=", 1) for p in pairs)}
+
+
+def overrides(pairs) -> dict:
+    """``--set`` pairs as nested tables."""
+    return nest(_dotted(pairs))
 
 
 def base(config_path, pairs) -> dict:
-    """A config TOML's tables (none: {}) with ``--set`` overrides merged in, nested
-    tables field by field (``body.body_active.linear_k=750`` keeps the group's other
-    values)."""
+    """A config TOML's tables (none: {}) with ``--set`` overrides laid over them name by
+    name, as ``centipede calibrate`` lays a setting over its fixed tables
+    (``body.body_active.linear_k=750`` keeps the group's other values)."""
     tables = config.load_toml(Path(config_path)) if config_path else {}
-    return config._merge(tables, overrides(pairs))
+    return nest({**flatten(tables), **_dotted(pairs)})
 
 
 def seed_range(text: str) -> list[int]:

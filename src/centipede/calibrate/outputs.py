@@ -138,8 +138,12 @@ def plot_importances(study, path: Path, imp: dict[str, float] | None) -> Path:
     return save_figure(fig, path)
 
 
-def _physics_text(targets) -> str:
-    return "; ".join(f"{p}: {PERTURBATIONS[p][0]}" for p in targets["perturbations"])
+def _scored_on(targets) -> str:
+    pert = targets["perturbations"]
+    if not pert:
+        return "on the nominal physics only"
+    return ("on the nominal physics and perturbed ("
+            + "; ".join(f"{p}: {PERTURBATIONS[p][0]}" for p in pert) + ")")
 
 
 def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
@@ -180,9 +184,8 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
     if space["fixed"]:
         L += ["", "Fixed: " + ", ".join(f"`{k}` = {v}" for k, v in space["fixed"].items())]
     L += ["", "## Targets", "",
-          (f"Each target is scored on the nominal physics and perturbed ({_physics_text(targets)}); "
-           if targets["perturbations"] else "Each target is scored on the nominal physics only; ")
-          + f"see docs/calibration-tool.md for the formula (nominal weight "
+          f"Each target is scored {_scored_on(targets)}; "
+          f"see docs/calibration-tool.md for the formula (nominal weight "
           f"{targets['nominal_weight']:g}).", "", "| target | weight | what |", "|---|---|---|"]
     L += [f"| {t['name']} | {t['weight']:g} | {t.get('what', '')} |".replace("|", "|")
           for t in targets["targets"]]
