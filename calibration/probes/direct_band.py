@@ -29,9 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from probe_common import base, seed_range
-
-from centipede import config, sim
+from probe_common import run_missing, seed_range
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "direct_band.jsonl"
@@ -47,33 +45,9 @@ CONDITIONS = [
 
 
 def cmd_run(args) -> None:
-    tables = base(args.config, args.set)
-    done = set()
-    if RESULTS.exists():
-        for line in RESULTS.read_text().splitlines():
-            r = json.loads(line)
-            done.add((r["label"], r["condition"], r["seed"], r["key"]))
-    todo = []
-    for name, variant, beta, leg in CONDITIONS:
-        if args.conditions and name not in args.conditions:
-            continue
-        for seed in seed_range(args.seeds):
-            cfg = config.resolve(tables, variant=variant, beta=beta, leg_length=leg,
-                                 seed=seed, duration=args.duration)
-            if (args.label, name, seed, cfg.key()) not in done:
-                todo.append((name, seed, cfg))
-    if not todo:
-        return
-    res = sim.run_batch([c for _, _, c in todo], nthread=args.nthread, record="tail")
-    with RESULTS.open("a") as fh:
-        for (name, seed, cfg), r in zip(todo, res):
-            s = r.summary
-            fh.write(json.dumps({
-                "label": args.label, "set": args.set, "config": args.config,
-                "condition": name, "seed": seed, "status": s["status"],
-                "pattern": s["pattern"], "distance": s["distance"],
-                "ipd_mean": s.get("ipd_mean"), "ipd_std": s.get("ipd_std"),
-                "undulation_mean": s.get("undulation_mean"), "key": cfg.key()}) + "\n")
+    conditions = [c for c in CONDITIONS if not args.conditions or c[0] in args.conditions]
+    run_missing(RESULTS, args.label, args.config, args.set, conditions,
+                seed_range(args.seeds), args.duration, args.nthread)
 
 
 def _short(p: str) -> str:

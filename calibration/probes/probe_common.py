@@ -4,6 +4,7 @@ model a probe has changed (without changing the runner)."""
 from __future__ import annotations
 
 import contextlib
+import json
 from pathlib import Path
 
 from centipede import config, sim
@@ -58,3 +59,38 @@ def runs_on(model, layout):
         yield
     finally:
         sim._compiled = original
+
+
+def run_missing(results: Path, label: str, config_path, pairs, conditions, seeds,
+                duration: float = 100.0, nthread: int = 2) -> int:
+    """Simulate the (condition, seed) runs of one setting that ``results`` (JSON lines)
+    lacks and append one line per run: label, overrides, condition, seed, status,
+    pattern, distance, IPD mean/std, undulation and the run's key. ``conditions``:
+    (name, variant, beta, leg length). A stored (label, condition, seed, key) is not run
+    again. Returns the number of runs simulated."""
+    tables = base(config_path, pairs)
+    done = set()
+    if results.exists():
+        for line in results.read_text().splitlines():
+            r = json.loads(line)
+            done.add((r["label"], r["condition"], r["seed"], r["key"]))
+    todo = []
+    for name, variant, beta, leg in conditions:
+        for seed in seeds:
+            cfg = config.resolve(tables, variant=variant, beta=beta, leg_length=leg,
+                                 seed=seed, duration=duration)
+            if (label, name, seed, cfg.key()) not in done:
+                todo.append((name, seed, cfg))
+    if not todo:
+        return 0
+    res = sim.run_batch([c for _, _, c in todo], nthread=nthread, record="tail")
+    with results.open("a") as fh:
+        for (name, seed, cfg), r in zip(todo, res):
+            s = r.summary
+            fh.write(json.dumps({
+                "label": label, "set": list(pairs), "config": config_path,
+                "condition": name, "seed": seed, "status": s["status"],
+                "pattern": s["pattern"], "distance": s["distance"],
+                "ipd_mean": s.get("ipd_mean"), "ipd_std": s.get("ipd_std"),
+                "undulation_mean": s.get("undulation_mean"), "key": cfg.key()}) + "\n")
+    return len(todo)

@@ -1,0 +1,117 @@
+"""Where walking distance peaks in leg length: the runs behind finding 1.3 of the
+reproduction ("the fastest legs are about 5.5-6.5 long", docs/reproduction/REPORT.md).
+
+Every body calibrated so far walks farther the longer its legs, up to the grid's 8.75
+(distance about proportional to leg length). This probe runs the three variants at four
+β (0.4, 1.3, 2.2, 3.1: the medium grid's β every other step) and five long leg lengths
+(4.5, 5.5, 6.5, 7.5, 8.75) for a config with overrides, and prints per setting the mean
+distance per leg length (over β and variants, as finding 1.3 reads it), the leg length
+where it peaks overall and per variant, and the ratio of the distance at legs 8.75 to
+that at 6.5 (below 1: the long legs have turned slower). A physics lever's effect on the
+peak is measured here before it goes into a calibration.
+
+    nice python calibration/probes/leg_peak.py run --label trial12 \\
+        --config calibration/findings-pgs-trial12.toml
+    nice python calibration/probes/leg_peak.py run --label trial12+legrot0.08 \\
+        --config calibration/findings-pgs-trial12.toml --set physics.leg_rot_scale=0.08
+    python calibration/probes/leg_peak.py table
+
+Output: one JSON line per run in leg_peak.jsonl (the fields of direct_band.jsonl); a
+(label, condition, seed) already stored with the same key is not run again. 60 runs a
+seed: about a minute a seed of the PGS body here with 2 threads, two of the Newton body.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from probe_common import run_missing, seed_range
+
+HERE = Path(__file__).resolve().parent
+RESULTS = HERE / "leg_peak.jsonl"
+
+VARIANTS = ("A", "C", "A+C")
+BETAS = (0.4, 1.3, 2.2, 3.1)
+LEGS = (4.5, 5.5, 6.5, 7.5, 8.75)
+# (name, variant, beta, leg length)
+CONDITIONS = [(f"{v}_b{b}_L{leg}", v, b, leg) for v in VARIANTS for b in BETAS for leg in LEGS]
+
+
+def cmd_run(args) -> None:
+    run_missing(RESULTS, args.label, args.config, args.set, CONDITIONS,
+                seed_range(args.seeds), args.duration, args.nthread)
+
+
+def summarise(rows) -> dict:
+    """One setting's runs -> mean distance per leg (over β, variants and seeds), the peak
+    leg overall and per variant, the 8.75 / 6.5 ratio, the runs that did not finish."""
+    cond = {c[0]: c for c in CONDITIONS}
+    by_leg, by_var_leg = defaultdict(list), defaultdict(list)
+    bad = 0
+    for r in rows:
+        _, v, _, leg = cond[r["condition"]]
+        if r["status"] != "ok" or r["distance"] is None:
+            bad += 1
+            continue
+        by_leg[leg].append(r["distance"])
+        by_var_leg[(v, leg)].append(r["distance"])
+    mean = {leg: float(np.mean(by_leg[leg])) for leg in LEGS if by_leg[leg]}
+    peak = max(mean, key=mean.get) if mean else None
+    per_var = {}
+    for v in VARIANTS:
+        m = {leg: np.mean(by_var_leg[(v, leg)]) for leg in LEGS if by_var_leg[(v, leg)]}
+        per_var[v] = max(m, key=m.get) if m else None
+    ratio = mean[8.75] / mean[6.5] if 8.75 in mean and 6.5 in mean else None
+    seeds = sorted({r["seed"] for r in rows})
+    return {"mean": mean, "peak": peak, "per_variant": per_var, "ratio": ratio,
+            "seeds": seeds, "not_ok": bad}
+
+
+def cmd_table(args) -> None:
+    rows = [json.loads(x) for x in RESULTS.read_text().splitlines()] if RESULTS.exists() else []
+    by, labels = defaultdict(list), []
+    for r in rows:
+        if r["label"] not in labels:
+            labels.append(r["label"])
+        by[r["label"]].append(r)
+    print("| setting | seeds | " + " | ".join(f"L {leg}" for leg in LEGS)
+          + " | peak (A, C, A+C) | 8.75 / 6.5 |")
+    print("|---|---|" + "---|" * len(LEGS) + "---|---|")
+    for lab in labels:
+        s = summarise(by[lab])
+        seeds = f"{s['seeds'][0]}-{s['seeds'][-1]}" if s["seeds"] else ""
+        cells = [f"{s['mean'][leg]:.0f}" if leg in s["mean"] else "" for leg in LEGS]
+        pv = ", ".join(str(s["per_variant"][v]) for v in VARIANTS)
+        ratio = f"{s['ratio']:.2f}" if s["ratio"] is not None else ""
+        extra = f" ({s['not_ok']} not ok)" if s["not_ok"] else ""
+        print(f"| {lab}{extra} | {seeds} | " + " | ".join(cells)
+              + f" | **{s['peak']}** ({pv}) | {ratio} |")
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="simulate the missing runs of one setting")
+    r.add_argument("--label", required=True, help="the setting's name in the table")
+    r.add_argument("--config", help="a config TOML under the overrides")
+    r.add_argument("--set", nargs="*", default=[], help="table.field=value overrides")
+    r.add_argument("--seeds", default="0-1", help="first-last")
+    r.add_argument("--duration", type=float, default=100.0)
+    r.add_argument("--nthread", type=int, default=2)
+    sub.add_parser("table", help="print the table (markdown)")
+    args = p.parse_args(argv)
+    if args.cmd == "run":
+        cmd_run(args)
+    else:
+        cmd_table(args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
