@@ -1,0 +1,91 @@
+"""How far one seed's findings count is from the three-trial one: the noise of the
+findings objective (calibration/findings-targets.toml scores a setting on seed 0 alone).
+
+For each reproduction store given (a `centipede reproduce --grid medium --trials 3`
+output), the 23 findings are evaluated by the report's own functions on the trials
+pooled (what REPORT.md says), on each single trial (seed 0, 1, 2: what a one-trial
+objective sees) and on each pair of trials, and the counts printed with the findings
+that flip between them. Nothing is simulated; seconds per store.
+
+    python calibration/probes/seed_spread.py docs/reproduction/store.db \\
+        docs/reproduction-pgs/store.db docs/reproduction-pgs-trial1/store.db \\
+        docs/reproduction-rigid/store.db docs/reproduction-foot-pressure/store.db \\
+        docs/reproduction-findings-pgs-trial12/store.db \\
+        docs/reproduction-findings-pgs-trial16/store.db > calibration/probes/seed_spread.txt
+
+Output: seed_spread.txt. The bodies the findings study did not pick hold about as many
+findings on seed 0 as on seeds 1 and 2 (the default 11, 11, 12); the study's two best
+hold 16-17 on seed 0 and 10-11 on seed 1: a study scored on seed 0 alone selects seed 0's
+luck (docs/body-models.md, "A calibration against the findings").
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import sys
+from pathlib import Path
+
+from centipede.calibrate.objective import Views, _judge
+from centipede.sweep import data
+from centipede.sweep.report import FINDINGS
+
+EXPERIMENTS = ("leg-length", "climb")
+
+
+def held(views: Views, trials) -> set[str]:
+    """The findings that hold on the given trials (None: all pooled)."""
+    out = set()
+    for fid, *_ in FINDINGS:
+        d = views.get(EXPERIMENTS, None) if trials is None else _subset(views, trials)
+        if _judge(fid, d)[0] is True:
+            out.add(fid)
+    return out
+
+
+def _subset(views: Views, trials: tuple[int, ...]):
+    key = ("subset", trials)
+    if key not in views._cache:
+        from centipede.calibrate.objective import _loaded
+        views._cache[key] = _loaded({e: views.datasets[e].isel(trial=list(trials))
+                                     for e in EXPERIMENTS})
+    return views._cache[key]
+
+
+def spread(store: Path) -> str:
+    with data.reading(store) as st:
+        views = Views({e: data.load_dataset(st, e) for e in EXPERIMENTS})
+    n = views.trials
+    pooled = held(views, None)
+    lines = [f"## {store}", f"trials pooled (0-{n - 1}): {len(pooled)} of {len(FINDINGS)}"]
+    for k in (1, 2):
+        if k >= n:
+            break
+        for sub in itertools.combinations(range(n), k):
+            h = held(views, sub)
+            gain, loss = sorted(h - pooled, key=_order), sorted(pooled - h, key=_order)
+            lines.append(f"trials {', '.join(map(str, sub))}: {len(h)}"
+                         + (f"  +{' +'.join(gain)}" if gain else "")
+                         + (f"  -{' -'.join(loss)}" if loss else ""))
+    return "\n".join(lines)
+
+
+def _order(fid: str):
+    a, b = fid.split(".")
+    return int(a), int(b)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("stores", nargs="+", type=Path, help="reproduction store.db files")
+    a = p.parse_args(argv)
+    for s in a.stores:
+        if not s.exists():
+            print(f"error: store: {s} does not exist", file=sys.stderr)
+            return 2
+    print("\n\n".join(spread(s) for s in a.stores))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
