@@ -36,6 +36,34 @@ def test_shipped_spaces_parse():
     assert smoke.enqueue == ({"physics.hip_scale": 0.6},)        # the current default
 
 
+def test_every_shipped_toml_loads():
+    """Every space, targets file and run config the repo ships (calibration/, configs/,
+    bench/configs/) parses, every enqueued setting and every run config resolves, and
+    each targets file's conditions resolve: the docs cite them by path."""
+    from centipede.calibrate.space import nest
+    files = sorted(CAL.glob("*.toml")) + sorted((ROOT / "configs").glob("*.toml")) \
+        + sorted((ROOT / "bench" / "configs").glob("*.toml"))
+    kinds = {"space": 0, "targets": 0, "config": 0}
+    for f in files:
+        if f.name == "space.toml" or f.name.endswith("-space.toml"):
+            sp = load_space(f)
+            assert sp.params, f
+            for values in sp.enqueue:
+                resolve(sp.setting(values))
+            kinds["space"] += 1
+        elif f.name == "targets.toml" or f.name.endswith("-targets.toml"):
+            t = load_targets(f)
+            assert t.targets, f
+            for c in t.conditions:
+                resolve(nest(c.config))
+            kinds["targets"] += 1
+        else:
+            cfg = resolve(load_toml(f))
+            assert cfg.key(), f
+            kinds["config"] += 1
+    assert kinds["space"] >= 8 and kinds["targets"] >= 7 and kinds["config"] >= 12, kinds
+
+
 def test_space_parses_kinds_and_fixed():
     sp = parse_space({
         "parameters": {"physics.contact_timeconst": {"low": 0.01, "high": 0.1, "log": True},
