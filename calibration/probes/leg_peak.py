@@ -7,8 +7,10 @@ Every body calibrated so far walks farther the longer its legs, up to the grid's
 (4.5, 5.5, 6.5, 7.5, 8.75) for a config with overrides, and prints per setting the mean
 distance per leg length (over β and variants, as finding 1.3 reads it), the leg length
 where it peaks overall and per variant, and the ratio of the distance at legs 8.75 to
-that at 6.5 (below 1: the long legs have turned slower). A physics lever's effect on the
-peak is measured here before it goes into a calibration.
+that at 6.5 (below 1: the long legs have turned slower); and, for A, the highest β where
+most seeds walk a direct wave (finding 1.7 wants 1-2 with long legs; "none": no direct
+wave at β ≥ 0.4) and the distance of A's direct runs over its retrograde ones (1.9 wants
+below 0.5). A physics lever's effect is measured here before it goes into a calibration.
 
     nice python calibration/probes/leg_peak.py run --label trial12 \\
         --config calibration/findings-pgs-trial12.toml
@@ -69,8 +71,24 @@ def summarise(rows) -> dict:
         per_var[v] = max(m, key=m.get) if m else None
     ratio = mean[8.75] / mean[6.5] if 8.75 in mean and 6.5 in mean else None
     seeds = sorted({r["seed"] for r in rows})
+    # A's direct waves (findings 1.7 and 1.9 read on these conditions): the highest β of
+    # a condition where most of A's seeds walk a direct wave, and A's mean distance of
+    # its direct runs over that of its retrograde runs
+    pats, dist = defaultdict(list), {"direct": [], "retrograde": []}
+    for r in rows:
+        _, v, b, leg = cond[r["condition"]]
+        if v != "A":
+            continue
+        fam = (r.get("pattern") or "").split("_")[0]
+        pats[(b, leg)].append(fam)
+        if fam in dist and r["distance"] is not None:
+            dist[fam].append(r["distance"])
+    direct_b = [b for (b, leg), f in pats.items() if 2 * f.count("direct") > len(f)]
+    direct_ratio = (float(np.mean(dist["direct"]) / np.mean(dist["retrograde"]))
+                    if dist["direct"] and dist["retrograde"] else None)
     return {"mean": mean, "peak": peak, "per_variant": per_var, "ratio": ratio,
-            "seeds": seeds, "not_ok": bad}
+            "seeds": seeds, "not_ok": bad, "direct_to": max(direct_b, default=None),
+            "direct_ratio": direct_ratio}
 
 
 def cmd_table(args) -> None:
@@ -81,8 +99,8 @@ def cmd_table(args) -> None:
             labels.append(r["label"])
         by[r["label"]].append(r)
     print("| setting | seeds | " + " | ".join(f"L {leg}" for leg in LEGS)
-          + " | peak (A, C, A+C) | 8.75 / 6.5 |")
-    print("|---|---|" + "---|" * len(LEGS) + "---|---|")
+          + " | peak (A, C, A+C) | 8.75 / 6.5 | A direct to β | A direct / retro |")
+    print("|---|---|" + "---|" * len(LEGS) + "---|---|---|---|")
     for lab in labels:
         s = summarise(by[lab])
         seeds = f"{s['seeds'][0]}-{s['seeds'][-1]}" if s["seeds"] else ""
@@ -90,8 +108,10 @@ def cmd_table(args) -> None:
         pv = ", ".join(str(s["per_variant"][v]) for v in VARIANTS)
         ratio = f"{s['ratio']:.2f}" if s["ratio"] is not None else ""
         extra = f" ({s['not_ok']} not ok)" if s["not_ok"] else ""
+        to = "none" if s["direct_to"] is None else f"{s['direct_to']:g}"
+        dr = "" if s["direct_ratio"] is None else f"{s['direct_ratio']:.2f}"
         print(f"| {lab}{extra} | {seeds} | " + " | ".join(cells)
-              + f" | **{s['peak']}** ({pv}) | {ratio} |")
+              + f" | **{s['peak']}** ({pv}) | {ratio} | {to} | {dr} |")
 
 
 def main(argv=None) -> int:
