@@ -37,7 +37,8 @@ def held(views: Views, trials) -> set[str]:
     """The findings that hold on the given trials (None: all pooled)."""
     out = set()
     for fid, *_ in FINDINGS:
-        d = views.get(EXPERIMENTS, None) if trials is None else _subset(views, trials)
+        d = views.get(tuple(views.datasets), None) if trials is None \
+            else _subset(views, trials)
         if _judge(fid, d)[0] is True:
             out.add(fid)
     return out
@@ -47,17 +48,30 @@ def _subset(views: Views, trials: tuple[int, ...]):
     key = ("subset", trials)
     if key not in views._cache:
         from centipede.calibrate.objective import _loaded
-        views._cache[key] = _loaded({e: views.datasets[e].isel(trial=list(trials))
-                                     for e in EXPERIMENTS})
+        views._cache[key] = _loaded({e: ds.isel(trial=list(trials))
+                                     for e, ds in views.datasets.items()})
     return views._cache[key]
+
+
+def _judged(views: Views) -> int:
+    """How many findings the store can tell at all (a store with one experiment's
+    grid, e.g. a reproduction stopped after Exp. 1, cannot tell the others')."""
+    d = views.get(tuple(views.datasets), None)
+    return sum(_judge(fid, d)[0] is not None for fid, *_ in FINDINGS)
 
 
 def spread(store: Path) -> str:
     with data.reading(store) as st:
-        views = Views({e: data.load_dataset(st, e) for e in EXPERIMENTS})
+        have = [e for e in EXPERIMENTS if e in st.experiments()
+                and _complete(st, e)]
+        views = Views({e: data.load_dataset(st, e) for e in have})
     n = views.trials
     pooled = held(views, None)
-    lines = [f"## {store}", f"trials pooled (0-{n - 1}): {len(pooled)} of {len(FINDINGS)}"]
+    told = _judged(views)
+    of = f"{len(FINDINGS)}" if told == len(FINDINGS) else f"the {told} it can tell"
+    if len(have) < len(EXPERIMENTS):
+        of += f" ({', '.join(have) or 'no'} grid only)"
+    lines = [f"## {store}", f"trials pooled (0-{n - 1}): {len(pooled)} of {of}"]
     for k in (1, 2):
         if k >= n:
             break
@@ -68,6 +82,12 @@ def spread(store: Path) -> str:
                          + (f"  +{' +'.join(gain)}" if gain else "")
                          + (f"  -{' -'.join(loss)}" if loss else ""))
     return "\n".join(lines)
+
+
+def _complete(st, experiment: str) -> bool:
+    """Every run of the experiment's grid in the store is finished."""
+    c = st.counts(experiment)
+    return c["total"] > 0 and c["pending"] == 0
 
 
 def _order(fid: str):
