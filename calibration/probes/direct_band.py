@@ -21,15 +21,13 @@ condition, seed) already stored with the same key is not run again.
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
 from collections import Counter, defaultdict
 from pathlib import Path
 
 import numpy as np
 
-from probe_common import run_missing, seed_range
+from probe_common import cli, rows_by_label, run_missing, seed_range
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "direct_band.jsonl"
@@ -58,13 +56,11 @@ def _short(p: str) -> str:
 
 
 def cmd_table(args) -> None:
-    rows = [json.loads(x) for x in RESULTS.read_text().splitlines()] if RESULTS.exists() else []
+    labels, rows = rows_by_label(RESULTS)
     by = defaultdict(list)
-    labels = []
-    for r in rows:
-        if r["label"] not in labels:
-            labels.append(r["label"])
-        by[(r["label"], r["condition"])].append(r)
+    for lab in labels:
+        for r in rows[lab]:
+            by[(lab, r["condition"])].append(r)
     names = [c[0] for c in CONDITIONS]
     print("| setting | " + " | ".join(names) + " |")
     print("|---|" + "---|" * len(names))
@@ -84,23 +80,7 @@ def cmd_table(args) -> None:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="simulate the missing runs of one setting")
-    r.add_argument("--label", required=True, help="the setting's name in the table")
-    r.add_argument("--config", help="a config TOML under the overrides")
-    r.add_argument("--set", nargs="*", default=[], help="table.field=value overrides")
-    r.add_argument("--seeds", default="0-2", help="first-last")
-    r.add_argument("--conditions", nargs="*", help="a subset of the conditions")
-    r.add_argument("--duration", type=float, default=100.0)
-    r.add_argument("--nthread", type=int, default=2)
-    sub.add_parser("table", help="print the table (markdown)")
-    args = p.parse_args(argv)
-    if args.cmd == "run":
-        cmd_run(args)
-    else:
-        cmd_table(args)
-    return 0
+    return cli(__doc__, cmd_run, cmd_table, seeds="0-2", conditions=True, argv=argv)
 
 
 if __name__ == "__main__":

@@ -25,15 +25,13 @@ seed: about a minute a seed of the PGS body here with 2 threads, two of the Newt
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
-from probe_common import run_missing, seed_range
+from probe_common import cli, rows_by_label, run_missing, seed_range
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "leg_peak.jsonl"
@@ -92,12 +90,7 @@ def summarise(rows) -> dict:
 
 
 def cmd_table(args) -> None:
-    rows = [json.loads(x) for x in RESULTS.read_text().splitlines()] if RESULTS.exists() else []
-    by, labels = defaultdict(list), []
-    for r in rows:
-        if r["label"] not in labels:
-            labels.append(r["label"])
-        by[r["label"]].append(r)
+    labels, by = rows_by_label(RESULTS)
     print("| setting | seeds | " + " | ".join(f"L {leg}" for leg in LEGS)
           + " | peak (A, C, A+C) | 8.75 / 6.5 | A direct to β | A direct / retro |")
     print("|---|---|" + "---|" * len(LEGS) + "---|---|---|---|")
@@ -115,22 +108,7 @@ def cmd_table(args) -> None:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="simulate the missing runs of one setting")
-    r.add_argument("--label", required=True, help="the setting's name in the table")
-    r.add_argument("--config", help="a config TOML under the overrides")
-    r.add_argument("--set", nargs="*", default=[], help="table.field=value overrides")
-    r.add_argument("--seeds", default="0-1", help="first-last")
-    r.add_argument("--duration", type=float, default=100.0)
-    r.add_argument("--nthread", type=int, default=2)
-    sub.add_parser("table", help="print the table (markdown)")
-    args = p.parse_args(argv)
-    if args.cmd == "run":
-        cmd_run(args)
-    else:
-        cmd_table(args)
-    return 0
+    return cli(__doc__, cmd_run, cmd_table, seeds="0-1", argv=argv)
 
 
 if __name__ == "__main__":

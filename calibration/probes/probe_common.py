@@ -1,10 +1,13 @@
-"""What several probes share: ``--set`` overrides and running the simulator on a compiled
-model a probe has changed (without changing the runner)."""
+"""What several probes share: ``--set`` overrides, running the simulator on a compiled
+model a probe has changed (without changing the runner), and the ``run`` / ``table``
+command line of the probes that keep their runs as JSON lines."""
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import json
+from collections import defaultdict
 from pathlib import Path
 
 from centipede import config, sim
@@ -94,3 +97,33 @@ def run_missing(results: Path, label: str, config_path, pairs, conditions, seeds
                 "ipd_mean": s.get("ipd_mean"), "ipd_std": s.get("ipd_std"),
                 "undulation_mean": s.get("undulation_mean"), "key": cfg.key()}) + "\n")
     return len(todo)
+
+
+def rows_by_label(results: Path) -> tuple[list[str], dict[str, list[dict]]]:
+    """A probe's JSON lines grouped by setting: (labels in first-run order, label -> rows)."""
+    rows = [json.loads(x) for x in results.read_text().splitlines()] if results.exists() else []
+    by: dict[str, list[dict]] = defaultdict(list)
+    for r in rows:
+        by[r["label"]].append(r)
+    return list(by), by
+
+
+def cli(doc: str, cmd_run, cmd_table, *, seeds: str, conditions: bool = False, argv=None) -> int:
+    """The ``run`` / ``table`` command line of a probe that stores its runs with
+    ``run_missing``: ``run --label L [--config C] [--set k=v ...] [--seeds a-b]
+    [--conditions ...] [--duration s] [--nthread n]`` and ``table``."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="simulate the missing runs of one setting")
+    r.add_argument("--label", required=True, help="the setting's name in the table")
+    r.add_argument("--config", help="a config TOML under the overrides")
+    r.add_argument("--set", nargs="*", default=[], help="table.field=value overrides")
+    r.add_argument("--seeds", default=seeds, help="first-last")
+    if conditions:
+        r.add_argument("--conditions", nargs="*", help="a subset of the conditions")
+    r.add_argument("--duration", type=float, default=100.0)
+    r.add_argument("--nthread", type=int, default=2)
+    sub.add_parser("table", help="print the table (markdown)")
+    args = p.parse_args(argv)
+    (cmd_run if args.cmd == "run" else cmd_table)(args)
+    return 0

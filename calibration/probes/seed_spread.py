@@ -33,31 +33,16 @@ from centipede.sweep.report import FINDINGS
 EXPERIMENTS = ("leg-length", "climb")
 
 
-def held(views: Views, trials) -> set[str]:
-    """The findings that hold on the given trials (None: all pooled)."""
-    out = set()
-    for fid, *_ in FINDINGS:
-        d = views.get(tuple(views.datasets), None) if trials is None \
-            else _subset(views, trials)
-        if _judge(fid, d)[0] is True:
-            out.add(fid)
-    return out
+def judged(views: Views, trials) -> dict[str, bool | None]:
+    """Each finding on the given trials (None: all pooled): holds, does not, or None
+    where the store cannot tell (a store with one experiment's grid, e.g. a reproduction
+    stopped after Exp. 1, cannot tell the other's)."""
+    d = views.get(tuple(views.datasets), trials)
+    return {fid: _judge(fid, d)[0] for fid, *_ in FINDINGS}
 
 
-def _subset(views: Views, trials: tuple[int, ...]):
-    key = ("subset", trials)
-    if key not in views._cache:
-        from centipede.calibrate.objective import _loaded
-        views._cache[key] = _loaded({e: ds.isel(trial=list(trials))
-                                     for e, ds in views.datasets.items()})
-    return views._cache[key]
-
-
-def _judged(views: Views) -> int:
-    """How many findings the store can tell at all (a store with one experiment's
-    grid, e.g. a reproduction stopped after Exp. 1, cannot tell the others')."""
-    d = views.get(tuple(views.datasets), None)
-    return sum(_judge(fid, d)[0] is not None for fid, *_ in FINDINGS)
+def _held(views: Views, trials) -> set[str]:
+    return {fid for fid, ok in judged(views, trials).items() if ok is True}
 
 
 def spread(store: Path) -> str:
@@ -66,8 +51,9 @@ def spread(store: Path) -> str:
                 and _complete(st, e)]
         views = Views({e: data.load_dataset(st, e) for e in have})
     n = views.trials
-    pooled = held(views, None)
-    told = _judged(views)
+    verdicts = judged(views, None)
+    pooled = {fid for fid, ok in verdicts.items() if ok is True}
+    told = sum(ok is not None for ok in verdicts.values())
     of = f"{len(FINDINGS)}" if told == len(FINDINGS) else f"the {told} it can tell"
     if len(have) < len(EXPERIMENTS):
         of += f" ({', '.join(have) or 'no'} grid only)"
@@ -76,7 +62,7 @@ def spread(store: Path) -> str:
         if k >= n:
             break
         for sub in itertools.combinations(range(n), k):
-            h = held(views, sub)
+            h = _held(views, sub)
             gain, loss = sorted(h - pooled, key=_order), sorted(pooled - h, key=_order)
             lines.append(f"trials {', '.join(map(str, sub))}: {len(h)}"
                          + (f"  +{' +'.join(gain)}" if gain else "")

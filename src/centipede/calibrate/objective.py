@@ -162,19 +162,22 @@ def _loaded(datasets: Mapping[str, Any]):
 
 
 class Views:
-    """The grids of one physics, pooled and one trial (seed) at a time, as report Data."""
+    """The grids of one physics, pooled and one trial (seed) at a time, or any subset of
+    the trials, as report Data."""
 
     def __init__(self, datasets: Mapping[str, Any]):
         self.datasets = dict(datasets)
         self.trials = min((ds.sizes["trial"] for ds in datasets.values()), default=0)
         self._cache: dict = {}
 
-    def get(self, experiments: Sequence[str], trial: int | None):
-        key = (tuple(experiments), trial)
+    def get(self, experiments: Sequence[str], trial: int | Sequence[int] | None):
+        """The experiments' grids on all trials pooled (None), one trial, or several."""
+        sel = None if trial is None else (trial,) if isinstance(trial, int) else tuple(trial)
+        key = (tuple(experiments), sel)
         if key not in self._cache:
             need = {e: self.datasets[e] for e in experiments}
-            if trial is not None:
-                need = {e: ds.isel(trial=[trial]) for e, ds in need.items()}
+            if sel is not None:
+                need = {e: ds.isel(trial=list(sel)) for e, ds in need.items()}
             self._cache[key] = _loaded(need)
         return self._cache[key]
 
