@@ -368,6 +368,7 @@ def _cli(*args, env=None, timeout=300):
     (["--space", "nope.toml", "--targets", "x.toml"], "--space: file not found"),
     (SMOKE + ["--trials", "0"], "--trials: must be an integer in [1, 100000]"),
     (SMOKE + ["--sampler", "grid"], "--sampler: invalid choice"),
+    (SMOKE + ["--prune", "hyperband"], "--prune: invalid choice"),
     (["--space", str(CAL / "smoke-targets.toml"), "--targets", str(CAL / "smoke-targets.toml")],
      "objective: unknown key"),
     (["--space", str(CAL / "smoke-space.toml"), "--targets", str(CAL / "space.toml")],
@@ -500,3 +501,100 @@ def test_cmaes_and_random_samplers_run_within_the_space(tmp_path, monkeypatch):
                                                "random"):
         study.calibrate(space=sp, targets=tg, trials=6, study=tmp_path / "random.db",
                         sampler="tpe", progress=False)
+
+
+# --- pruning: a trial first scored on part of the findings grid ------------------------
+
+GRID2 = {"grid": {"grid": "quick", "trials": 2},
+         "target": [{"finding": "1.1"}, {"finding": "3.1"}]}
+
+
+def _staged_evaluate(calls):
+    """A synthetic objective whose partial score (grid trial 0 alone) is the full one
+    less a little, so the pruner's decision is known from the parameter."""
+    def ev(space, targets, values, **kw):
+        calls.append((round(values["physics.hip_scale"], 12), targets.grid.trials))
+        e = _fake_evaluate(space, targets, values)
+        e.score -= 0.01 * (2 - targets.grid.trials)
+        return e
+    return ev
+
+
+def _median(xs):
+    xs = sorted(xs)
+    n = len(xs)
+    return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
+
+
+def test_stages_are_the_first_grid_trials():
+    from centipede.calibrate import study
+    tg = parse_targets({**GRID2, "grid": {"grid": "quick", "trials": 3}})
+    assert [t.grid.trials for t in study.stages(tg)] == [1, 2]
+    assert all(t.targets == tg.targets for t in study.stages(tg))
+    assert study.stages(parse_targets(GRID2 | {"grid": {"trials": 1}})) == []
+    assert study.stages(load_targets(CAL / "smoke-targets.toml")) == []   # no findings
+
+
+def test_pruned_trials_stop_below_the_median_and_count_as_finished(tmp_path, monkeypatch):
+    from optuna.trial import TrialState
+    from centipede.calibrate import study
+    calls = []
+    monkeypatch.setattr(study, "evaluate", _staged_evaluate(calls))
+    sp = parse_space({"parameters": {"physics.hip_scale": {"low": 0.3, "high": 1.2}}})
+    tg = parse_targets(GRID2)
+    r = study.calibrate(space=sp, targets=tg, trials=12, study=tmp_path / "p.db",
+                        out=tmp_path / "out", sampler="random", prune="median",
+                        progress=False)
+    st = study.load(tmp_path / "p.db")
+    trials = sorted(st.get_trials(), key=lambda t: t.number)
+    states = [t.state for t in trials]
+    assert len(trials) == 12 and set(states) <= {TrialState.COMPLETE, TrialState.PRUNED}
+    pruned = [t for t in trials if t.state == TrialState.PRUNED]
+    assert pruned and r.pruned == len(pruned) and r.complete == 12 - len(pruned)
+    for t in trials:                            # every trial reported its grid-trial-0 score
+        assert set(t.intermediate_values) == {1}
+        earlier = [u.intermediate_values[1] for u in trials
+                   if u.number < t.number and u.state == TrialState.COMPLETE]
+        below = len(earlier) >= study.PRUNE_MIN and t.intermediate_values[1] < _median(earlier)
+        assert (t.state == TrialState.PRUNED) == below, t.number
+    # a pruned trial was evaluated once (grid trial 0), a complete one twice
+    assert [n for _, n in calls].count(1) == 12 and [n for _, n in calls].count(2) == r.complete
+    rows = list(csv.DictReader(open(tmp_path / "out" / "trials.csv")))
+    assert [row["state"] for row in rows] == [t.state.name.lower() for t in trials]
+    assert all(row["pruned_after"] == "1" for row in rows if row["state"] == "pruned")
+    md = (tmp_path / "out" / "CALIBRATION.md").read_text()
+    assert f"finished trials: 12 ({r.complete} complete, {len(pruned)} pruned" in md
+
+
+def test_pruning_switched_on_later_scores_the_earlier_trials_from_their_runs(tmp_path,
+                                                                              monkeypatch):
+    from optuna.trial import TrialState
+    from centipede.calibrate import study
+    calls = []
+    monkeypatch.setattr(study, "evaluate", _staged_evaluate(calls))
+    sp = parse_space({"parameters": {"physics.hip_scale": {"low": 0.3, "high": 1.2}}})
+    tg = parse_targets(GRID2)
+    study.calibrate(space=sp, targets=tg, trials=4, study=tmp_path / "q.db",
+                    sampler="random", progress=False)
+    assert [n for _, n in calls] == [2, 2, 2, 2]              # no stages without pruning
+    first = [t.params for t in study._complete(study.load(tmp_path / "q.db"))]
+    calls.clear()
+    study.calibrate(space=sp, targets=tg, trials=10, study=tmp_path / "q.db",
+                    sampler="random", prune="median", progress=False)
+    st = study.load(tmp_path / "q.db")
+    old = st.user_attrs[study.PARTIALS]
+    assert sorted(old) == ["0", "1", "2", "3"]
+    for t in sorted(st.get_trials(), key=lambda t: t.number)[:4]:
+        assert t.params in first and t.state == TrialState.COMPLETE
+        assert old[str(t.number)]["1"] == pytest.approx(
+            1.0 - abs(t.params["physics.hip_scale"] - 0.8) - 0.01)
+    assert [n for _, n in calls[:4]] == [1, 1, 1, 1]            # the backfill
+    # the fifth trial can already be pruned: four complete trials have a stage score
+    fifth = sorted(st.get_trials(), key=lambda t: t.number)[4]
+    scores = [old[k]["1"] for k in old]
+    assert (fifth.state == TrialState.PRUNED) == (fifth.intermediate_values[1] < _median(scores))
+    # resuming at the total computes nothing, not even the backfill
+    calls.clear()
+    study.calibrate(space=sp, targets=tg, trials=10, study=tmp_path / "q.db",
+                    sampler="random", prune="median", progress=False)
+    assert calls == []

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .study import SAMPLERS
+from .study import PRUNERS, SAMPLERS
 
 
 def _usage(message: str) -> Exception:
@@ -41,7 +41,7 @@ def cmd_calibrate(args) -> int:
                               study=study_path, out=out, workers=args.workers,
                               dask=args.dask, sampler=args.sampler, seed=args.seed,
                               chunk=args.chunk, progress=not args.quiet,
-                              command=_command())
+                              command=_command(), prune=args.prune)
     except study.StudyError as exc:
         raise _usage(str(exc)) from None
     except OSError as exc:
@@ -53,7 +53,8 @@ def cmd_calibrate(args) -> int:
     else:
         best = (f"best trial {res.best_number}, score {res.best_score:.4f}"
                 if res.best_number is not None else "no finished trial")
-        print(f"{res.complete} finished trials in {study_path}; {best}; computed "
+        pruned = f" (and {res.pruned} pruned)" if res.pruned else ""
+        print(f"{res.complete} complete trials{pruned} in {study_path}; {best}; computed "
               f"{res.computed} runs in {res.wall_s:.0f} s -> {out}/")
     return 0
 
@@ -77,14 +78,18 @@ def register(sub) -> None:
     c.add_argument("--targets", required=True, metavar="FILE.toml",
                    help="targets: phenomenon conditions and report findings with weights")
     c.add_argument("--trials", type=_int(1, 100000), default=100, metavar="N",
-                   help="finished trials the study must have in total, 1-100000 "
-                        "(default 100); only the missing ones run")
+                   help="finished (complete or pruned) trials the study must have in "
+                        "total, 1-100000 (default 100); only the missing ones run")
     c.add_argument("--study", metavar="FILE",
                    help="SQLite file of the study and its runs (default DIR/study.db)")
     c.add_argument("--out", metavar="DIR",
                    help="output folder (default calibrations/<space file name>)")
     c.add_argument("--sampler", choices=SAMPLERS, default="tpe",
                    help="Optuna sampler: tpe (default), cmaes or random")
+    c.add_argument("--prune", choices=PRUNERS, default="none",
+                   help="median: score each trial on the findings grid's first trial(s) "
+                        "first and stop it there when it scores below the median of the "
+                        "complete trials (needs a [grid] of >= 2 trials); none (default)")
     c.add_argument("--seed", type=_int(0, 2**31 - 1), default=0, metavar="K",
                    help="sampler seed (default 0); trial k uses K + k")
     backend_flags(c)

@@ -24,6 +24,20 @@ def _complete(study):
                   key=lambda t: t.number)
 
 
+def _pruned(study):
+    from optuna.trial import TrialState
+    return sorted(study.get_trials(deepcopy=False, states=(TrialState.PRUNED,)),
+                  key=lambda t: t.number)
+
+
+def _partial(t) -> tuple[int, float] | None:
+    """A pruned trial's last stage and its score there."""
+    if not t.intermediate_values:
+        return None
+    k = max(t.intermediate_values)
+    return k, t.intermediate_values[k]
+
+
 def _best(trials):
     return max(trials, key=lambda t: (t.value, -t.number)) if trials else None
 
@@ -33,22 +47,28 @@ def _fmt(v) -> str:
 
 
 def write_trials(study, path: Path) -> Path:
-    """One row per finished trial: number, score, holds, robust, runs, wall_s, each
-    parameter, each target's score and, per physics, holds / fails."""
+    """One row per finished trial: number, state (complete / pruned), score (a pruned
+    trial's: its partial score, on the grid trials named in ``pruned_after``), holds,
+    robust, runs, wall_s, each parameter, each target's score and, per physics, holds /
+    fails (a pruned trial's from its partial evaluation)."""
     space = study.user_attrs["space"]
     targets = study.user_attrs["targets"]
     params = [p["name"] for p in space["parameters"]]
     names = [t["name"] for t in targets["targets"]]
     physics = ["nominal"] + list(targets["perturbations"])
-    cols = (["number", "score", "holds", "robust", "runs", "wall_s"] + params + names
-            + [f"{n}@{p}" for n in names for p in physics])
+    cols = (["number", "state", "score", "pruned_after", "holds", "robust", "runs",
+             "wall_s"] + params + names + [f"{n}@{p}" for n in names for p in physics])
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(cols)
-    for t in _complete(study):
+    rows = sorted(_complete(study) + _pruned(study), key=lambda t: t.number)
+    for t in rows:
         r = t.user_attrs.get("result", {})
         tg = r.get("targets", {})
-        row = [t.number, f"{t.value:.6f}", f"{r.get('holds', float('nan')):.4f}",
+        part = _partial(t) if t.state.name == "PRUNED" else None
+        value = part[1] if part else (t.value if t.value is not None else float("nan"))
+        row = [t.number, t.state.name.lower(), f"{value:.6f}",
+               part[0] if part else "", f"{r.get('holds', float('nan')):.4f}",
                f"{r.get('robust', float('nan')):.4f}", r.get("runs"),
                f"{r.get('wall_s', float('nan')):.1f}"]
         row += [t.params.get(p) for p in params]
@@ -85,7 +105,12 @@ def plot_curve(study, path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     trials = _complete(study)
+    pruned = [(t.number, _partial(t)) for t in _pruned(study)]
+    pruned = [(n, p[1]) for n, p in pruned if p is not None]
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    if pruned:
+        ax.plot([n for n, _ in pruned], [v for _, v in pruned], "x", ms=4, color="0.75",
+                label="pruned (partial score)")
     if trials:
         xs = [t.number for t in trials]
         ys = [t.value for t in trials]
@@ -99,7 +124,10 @@ def plot_curve(study, path: Path) -> Path:
     ax.set_xlabel("trial")
     ax.set_ylabel("score")
     ax.set_ylim(-0.02, 1.02)
-    ax.set_title(f"{len(trials)} finished trials")
+    ax.set_title(f"{len(trials)} complete trials"
+                 + (f", {len(pruned)} pruned" if pruned else ""))
+    if pruned and not trials:
+        ax.legend(loc="lower right", frameon=False)
     ax.grid(alpha=0.3)
     return save_figure(fig, path)
 
@@ -154,6 +182,8 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
     sessions = study.user_attrs.get("sessions", [])
     trials = _complete(study)
     failed = len(study.get_trials(deepcopy=False, states=(TrialState.FAIL,)))
+    pruned = _pruned(study)
+    g = targets.get("grid") or {}
     best = _best(trials)
     wall = sum(s.get("wall_s", 0.0) for s in sessions)
     physics = ["nominal"] + list(targets["perturbations"])
@@ -165,7 +195,11 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
          f"- space: `{study.user_attrs.get('space_path', '')}`; targets: "
          f"`{study.user_attrs.get('targets_path', '')}`",
          f"- sampler: {ident['sampler']}, seed {ident['seed']}",
-         f"- finished trials: {len(trials)}"
+         f"- finished trials: {len(trials) + len(pruned)}"
+         + (f" ({len(trials)} complete, {len(pruned)} pruned: each scored below the median "
+            f"of the complete trials on the first of the findings grid's {g.get('trials')} "
+            f"trials, or the first few (`pruned_after` in `trials.csv`, with the partial "
+            f"score), and was stopped there)" if pruned else "")
          + (f" ({failed} cut off by an interruption; each is requeued with its parameters "
             f"and runs first when the study goes on)" if failed else ""),
          f"- wall time: {wall:.0f} s ({wall / 60:.1f} min) over {len(sessions)} "
@@ -228,7 +262,8 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
                  f"all), so read them as a hint" if len(trials) < 30 else ""), ""]
     L += ["## Files", "",
           f"- `{BEST}`: the best setting (`centipede run --config {BEST}`)",
-          f"- `{TRIALS}`: one row per finished trial (parameters, score, every target)",
+          f"- `{TRIALS}`: one row per finished trial (state, parameters, score, every "
+          f"target)",
           "- rerunning the command resumes the study; with `--trials` reached it computes "
           "nothing and rewrites these files", ""]
     path.write_text("\n".join(L))

@@ -11,8 +11,16 @@ process dies, ``kill -9`` included). On start the driver fails every trial left 
 heartbeat (``HEARTBEAT_S``) covers a driver that hangs rather than dies. ``trials`` is
 the study's total: only the missing COMPLETE trials are run.
 
-Reproducibility: trial k (the k-th to complete) draws from a sampler seeded with
-``seed + k`` over the completed history, so an interrupted and resumed study proposes the
+Pruning (``prune="median"``): when the findings are judged on a grid of several trials
+(seeds), a trial is first scored on the grid's first trial alone (stage 1), then on the
+first two, and so on; after each stage it reports that partial score to Optuna, and the
+pruner stops it when the score is below the median of the complete trials' scores at the
+same stage (once ``PRUNE_MIN`` complete trials have one). A pruned trial counts as
+finished; TPE ranks it below every complete trial. Complete trials from before pruning
+was switched on get their stage scores from their stored runs (nothing is simulated).
+
+Reproducibility: trial k (the k-th to finish) draws from a sampler seeded with
+``seed + k`` over the finished history, so an interrupted and resumed study proposes the
 same settings as an uninterrupted one; runs are bit-identical for a seed, so it scores
 them the same.
 """
@@ -20,6 +28,7 @@ them the same.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import fcntl
 import json
 import os
@@ -37,6 +46,9 @@ from .targets import Targets
 
 STUDY_NAME = "centipede-calibrate"
 SAMPLERS = ("tpe", "cmaes", "random")
+PRUNERS = ("none", "median")
+PRUNE_MIN = 3          # complete trials with a stage score before any trial is pruned
+PARTIALS = "partials"  # study attribute: stage scores of trials run before pruning
 HEARTBEAT_S = 10
 GRACE_S = 60
 MAX_RETRY = 3
@@ -58,6 +70,7 @@ class Result:
     best_number: int | None
     best_score: float | None
     best_params: dict
+    pruned: int = 0
 
 
 def make_sampler(kind: str, seed: int):
@@ -74,6 +87,83 @@ def make_sampler(kind: str, seed: int):
     if kind == "random":
         return optuna.samplers.RandomSampler(seed=seed)
     raise ConfigError("--sampler", f"must be one of {', '.join(SAMPLERS)}; got {kind!r}")
+
+
+def stages(targets: Targets) -> list[Targets]:
+    """The partial objectives a pruned study scores a trial on before the full one: the
+    same targets with the findings judged on the grid's first k trials, k = 1 .. T-1
+    (none when no finding is a target or the grid has one trial)."""
+    g = targets.grid
+    if not targets.findings or g.trials < 2:
+        return []
+    return [dataclasses.replace(targets, grid=dataclasses.replace(g, trials=k))
+            for k in range(1, g.trials)]
+
+
+def _stage_scores(study, step: int) -> list[float]:
+    """The complete trials' scores at ``step``: reported while they ran, or (for trials
+    run before pruning was switched on) recomputed from their runs by ``_backfill``."""
+    from optuna.trial import TrialState
+    old = study.user_attrs.get(PARTIALS, {})
+    out = []
+    for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
+        v = t.intermediate_values.get(step, old.get(str(t.number), {}).get(str(step)))
+        if v is not None:
+            out.append(float(v))
+    return out
+
+
+def make_pruner(kind: str):
+    """Optuna's no-op pruner, or a median rule over the complete trials' stage scores
+    (Optuna's MedianPruner reads only scores reported while a trial ran, so it could not
+    use the trials a study ran before pruning was switched on)."""
+    import optuna
+    if kind == "none":
+        return optuna.pruners.NopPruner()
+    if kind != "median":
+        raise ConfigError("--prune", f"must be one of {', '.join(PRUNERS)}; got {kind!r}")
+
+    class MedianOfStages(optuna.pruners.BasePruner):
+        def prune(self, study, trial) -> bool:
+            step = trial.last_step
+            if step is None:
+                return False
+            others = _stage_scores(study, step)
+            if len(others) < PRUNE_MIN:
+                return False
+            others.sort()
+            n = len(others)
+            median = (others[n // 2] if n % 2 else 0.5 * (others[n // 2 - 1] + others[n // 2]))
+            return trial.intermediate_values[step] < median
+
+    return MedianOfStages()
+
+
+def _backfill(study, space: Space, parts: list[Targets], *, store: Path, pool,
+              chunk: int | None, command: str | None) -> int:
+    """Stage scores of complete trials that ran without pruning, from their stored runs
+    (a run missing from the store is computed). Returns how many trials it scored."""
+    from optuna.trial import TrialState
+    if not parts:
+        return 0
+    old = dict(study.user_attrs.get(PARTIALS, {}))
+    n = 0
+    for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
+        have = old.get(str(t.number), {})
+        need = [k for k in range(1, len(parts) + 1)
+                if k not in t.intermediate_values and str(k) not in have]
+        if not need:
+            continue
+        have = dict(have)
+        for k in need:
+            ev = evaluate(space, parts[k - 1], dict(t.params), store=store, pool=pool,
+                          chunk=chunk, progress=False, command=command)
+            have[str(k)] = ev.score
+        old[str(t.number)] = have
+        n += 1
+    if n:
+        study.set_user_attr(PARTIALS, old)
+    return n
 
 
 @contextlib.contextmanager
@@ -156,6 +246,17 @@ def _complete(study) -> list:
     return study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
 
 
+def _finished(study) -> list:
+    """Complete and pruned trials: what ``trials`` counts."""
+    from optuna.trial import TrialState
+    return study.get_trials(deepcopy=False, states=(TrialState.COMPLETE, TrialState.PRUNED))
+
+
+def _pruned(study) -> list:
+    from optuna.trial import TrialState
+    return study.get_trials(deepcopy=False, states=(TrialState.PRUNED,))
+
+
 def _open_study(path: Path, space: Space, targets: Targets, sampler: str, seed: int):
     import optuna
     from ..sweep.store import Store, StoreError
@@ -200,7 +301,7 @@ def _enqueue_next(study, space: Space) -> None:
         return
     key = lambda d: json.dumps(d, sort_keys=True, default=str)          # noqa: E731
     have = {key(t.system_attrs["fixed_params"]) for t in trials
-            if t.state in (TrialState.COMPLETE, TrialState.RUNNING)
+            if t.state in (TrialState.COMPLETE, TrialState.PRUNED, TrialState.RUNNING)
             and "fixed_params" in t.system_attrs}
     for values in space.enqueue:
         if key(dict(values)) not in have:
@@ -230,10 +331,11 @@ def _bar(total: int, initial: int, progress: bool):
 def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
               out: str | Path | None = None, workers: int | None = None, dask: Any = None,
               sampler: str = "tpe", seed: int = 0, chunk: int | None = None,
-              progress: bool = True, command: str | None = None) -> Result:
-    """Run (or resume) a calibration study until it has ``trials`` finished trials, then
-    write the outputs into ``out`` (if given). See the module docstring and
-    docs/calibration-tool.md."""
+              progress: bool = True, command: str | None = None,
+              prune: str = "none") -> Result:
+    """Run (or resume) a calibration study until it has ``trials`` finished (complete or
+    pruned) trials, then write the outputs into ``out`` (if given). See the module
+    docstring and docs/calibration-tool.md."""
     import optuna
     from ..sweep import engine
     from . import outputs
@@ -244,6 +346,8 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
         raise ConfigError(f"{space.path or 'space'}: {k}", f"is set by target {who}; a "
                           f"target's own parameters cannot be searched or fixed")
     make_sampler(sampler, seed)
+    make_pruner(prune)
+    parts = stages(targets) if prune != "none" else []
     path = Path(study)
     t0 = time.time()
     computed = 0
@@ -252,7 +356,7 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
         _recover(study_obj)
         sessions = list(study_obj.user_attrs.get("sessions", []))
         me = len(sessions)
-        done = len(_complete(study_obj))
+        done = len(_finished(study_obj))
         bar = _bar(trials, min(done, trials), progress)
         best = _best(study_obj)
         if best is not None:
@@ -261,7 +365,7 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
         def note(trials_run: int) -> None:
             info = {"command": command, "started": t0, "wall_s": time.time() - t0,
                     "trials": trials_run, "sampler": sampler, "seed": seed,
-                    "workers": workers, "dask": bool(dask)}
+                    "workers": workers, "dask": bool(dask), "prune": prune}
             all_s = sessions[:me] + [info]
             study_obj.set_user_attr("sessions", all_s)
 
@@ -269,20 +373,31 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
         with engine.SharedPool(workers=workers, dask=dask) as pool:
             def objective(trial) -> float:
                 values = _suggest(trial, space)
+                for k, part in enumerate(parts, 1):
+                    ev = evaluate(space, part, values, store=path, pool=pool, chunk=chunk,
+                                  progress=progress, command=command)
+                    trial.report(ev.score, k)
+                    if trial.should_prune():
+                        trial.set_user_attr("result", {**ev.to_dict(), "pruned_after": k})
+                        raise optuna.TrialPruned()
                 ev: Evaluation = evaluate(space, targets, values, store=path, pool=pool,
                                           chunk=chunk, progress=progress, command=command)
                 trial.set_user_attr("result", ev.to_dict())
                 return ev.score
 
             try:
+                if done < trials:
+                    _backfill(study_obj, space, parts, store=path, pool=pool, chunk=chunk,
+                              command=command)
                 stuck = 0
                 while done < trials:
                     _enqueue_next(study_obj, space)
                     s = optuna.load_study(study_name=STUDY_NAME, storage=stor,
-                                          sampler=make_sampler(sampler, seed + done))
+                                          sampler=make_sampler(sampler, seed + done),
+                                          pruner=make_pruner(prune))
                     s.optimize(objective, n_trials=1, gc_after_trial=False)
                     run_here += 1
-                    now = len(_complete(study_obj))
+                    now = len(_finished(study_obj))
                     stuck = 0 if now > done else stuck + 1
                     if stuck >= 3:
                         raise StudyError(f"--study: {stuck} trials in a row did not finish "
@@ -306,7 +421,7 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
         b = _best_trial(study_obj)
         return Result(path, res_out, len(_complete(study_obj)), computed,
                       time.time() - t0, b.number if b else None, b.value if b else None,
-                      dict(b.params) if b else {})
+                      dict(b.params) if b else {}, len(_pruned(study_obj)))
 
 
 def _best_trial(study):
@@ -347,6 +462,7 @@ def load(path: str | Path):
 
 def summary_json(res: Result) -> str:
     return json.dumps({"study": str(res.study), "out": str(res.out) if res.out else None,
-                       "complete": res.complete, "computed_runs": res.computed,
+                       "complete": res.complete, "pruned": res.pruned,
+                       "computed_runs": res.computed,
                        "wall_s": round(res.wall_s, 1), "best_trial": res.best_number,
                        "best_score": res.best_score, "best_params": res.best_params})
