@@ -32,10 +32,8 @@ def _pruned(study):
 
 def _partial(t) -> tuple[int, float] | None:
     """A pruned trial's last stage and its score there."""
-    if not t.intermediate_values:
-        return None
-    k = max(t.intermediate_values)
-    return k, t.intermediate_values[k]
+    k = t.last_step
+    return None if k is None else (k, t.intermediate_values[k])
 
 
 def _best(trials):

@@ -32,6 +32,7 @@ import dataclasses
 import fcntl
 import json
 import os
+import statistics
 import sys
 import time
 import warnings
@@ -131,10 +132,7 @@ def make_pruner(kind: str):
             others = _stage_scores(study, step)
             if len(others) < PRUNE_MIN:
                 return False
-            others.sort()
-            n = len(others)
-            median = (others[n // 2] if n % 2 else 0.5 * (others[n // 2 - 1] + others[n // 2]))
-            return trial.intermediate_values[step] < median
+            return trial.intermediate_values[step] < statistics.median(others)
 
     return MedianOfStages()
 
