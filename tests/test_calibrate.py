@@ -342,6 +342,12 @@ def test_interrupted_study_resumes_with_the_same_proposals(tmp_path, monkeypatch
     with pytest.raises(_Stop):
         study.calibrate(space=sp, targets=tg, trials=6, study=tmp_path / "b.db",
                         progress=False)
+    # the report tells a requeued trial still waiting from one already run again
+    from centipede.calibrate.outputs import write_report
+    cut_off = study.load(tmp_path / "b.db")
+    assert study._recover(cut_off) == 1
+    text = write_report(cut_off, tmp_path / "cut.md", study_path=None, imp=None).read_text()
+    assert "1 cut off by an interruption" in text and "1 of which wait" in text
     monkeypatch.setattr(study, "evaluate", _fake_evaluate)
     b = study.calibrate(space=sp, targets=tg, trials=6, study=tmp_path / "b.db",
                         progress=False)
@@ -354,6 +360,8 @@ def test_interrupted_study_resumes_with_the_same_proposals(tmp_path, monkeypatch
     states = [t.state.name for t in sb.get_trials()]
     assert states.count("FAIL") == 1 and len(states) == 7
     assert a.best_score == b.best_score
+    text = write_report(sb, tmp_path / "done.md", study_path=None, imp=None).read_text()
+    assert "1 cut off by an interruption" in text and "wait" not in text
 
 
 # --- the CLI: bad input, missing optuna, a real study killed and resumed --------------

@@ -180,6 +180,7 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
     sessions = study.user_attrs.get("sessions", [])
     trials = _complete(study)
     failed = len(study.get_trials(deepcopy=False, states=(TrialState.FAIL,)))
+    waiting = len(study.get_trials(deepcopy=False, states=(TrialState.WAITING,)))
     pruned = _pruned(study)
     g = targets.get("grid") or {}
     best = _best(trials)
@@ -198,8 +199,9 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
             f"of the complete trials on the first of the findings grid's {g.get('trials')} "
             f"trials, or the first few (`pruned_after` in `trials.csv`, with the partial "
             f"score), and was stopped there)" if pruned else "")
-         + (f" ({failed} cut off by an interruption; each is requeued with its parameters "
-            f"and runs first when the study goes on)" if failed else ""),
+         + (f" ({failed} cut off by an interruption; each was requeued with its parameters "
+            f"as a new trial" + (f", {waiting} of which wait to run first when the study "
+                                 f"goes on" if waiting else "") + ")" if failed else ""),
          f"- wall time: {wall:.0f} s ({wall / 60:.1f} min) over {len(sessions)} "
          f"invocation(s)"]
     if cmds:
