@@ -529,6 +529,30 @@ def test_link_yaw_scale_scales_only_the_inter_segment_yaw_spring():
     assert base.key() != soft.key()
 
 
+def test_link_slide_scale_scales_only_the_passive_axial_spring():
+    """physics.link_slide_scale: the passive links' axial spring and damper between
+    segments follow it; the other five directions and the muscles' drives do not, and a
+    config at the default keeps the key its runs had before the field existed."""
+    base = _cfg(TABLE)
+    soft = base.replace(physics={"link_slide_scale": 0.4})
+    (m0, _), (m1, _) = model.build(base), model.build(soft)
+    for kind in ("slide", "sway", "heave", "roll", "pitch", "yaw"):
+        j0, j1 = m0.joint(names.trunk_joint(3, kind)), m1.joint(names.trunk_joint(3, kind))
+        f = 0.4 if kind == "slide" else 1.0
+        assert m1.jnt_stiffness[j1.id] == pytest.approx(m0.jnt_stiffness[j0.id] * f), kind
+        assert m1.dof_damping[j1.dofadr[0]] == pytest.approx(
+            m0.dof_damping[j0.dofadr[0]] * f), kind
+    for kind in ("slide", "yaw"):
+        a = names.muscle_drive(3, kind)
+        assert m1.actuator(a).gainprm[0] == m0.actuator(a).gainprm[0]
+    assert base.key() != soft.key()
+    d = base.to_dict()
+    del d["physics"]["link_slide_scale"]
+    assert config.from_dict(d).key() == base.key()
+    with pytest.raises(config.ConfigError, match="physics.link_slide_scale"):
+        base.replace(physics={"link_slide_scale": 0})
+
+
 @pytest.mark.parametrize("part", list(LEGS))
 def test_leg_rot_scale_scales_the_passive_leg_rotations_by_measurement(part):
     """physics.leg_rot_scale: the knee's and foot's two passive rotations follow it, the

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import itertools
 import json
 from collections import defaultdict
 from pathlib import Path
@@ -68,9 +69,10 @@ def run_missing(results: Path, label: str, config_path, pairs, conditions, seeds
                 duration: float = 100.0, nthread: int = 2) -> int:
     """Simulate the (condition, seed) runs of one setting that ``results`` (JSON lines)
     lacks and append one line per run: label, overrides, condition, seed, status,
-    pattern, distance, IPD mean/std, undulation and the run's key. ``conditions``:
-    (name, variant, beta, leg length). A stored (label, condition, seed, key) is not run
-    again. Returns the number of runs simulated."""
+    pattern, distance, IPD mean/std, undulation, segment-length std and the run's key.
+    ``conditions``: (name, variant, beta, leg length[, dict of more resolve() keywords,
+    e.g. ``{"scenario": "climb", "incline": 90.0}``]). A stored (label, condition, seed,
+    key) is not run again. Returns the number of runs simulated."""
     tables = base(config_path, pairs)
     done = set()
     if results.exists():
@@ -78,15 +80,18 @@ def run_missing(results: Path, label: str, config_path, pairs, conditions, seeds
             r = json.loads(line)
             done.add((r["label"], r["condition"], r["seed"], r["key"]))
     todo = []
-    for name, variant, beta, leg in conditions:
+    for name, variant, beta, leg, *more in conditions:
         for seed in seeds:
             cfg = config.resolve(tables, variant=variant, beta=beta, leg_length=leg,
-                                 seed=seed, duration=duration)
+                                 seed=seed, duration=duration, **(more[0] if more else {}))
             if (label, name, seed, cfg.key()) not in done:
                 todo.append((name, seed, cfg))
     if not todo:
         return 0
-    res = sim.run_batch([c for _, _, c in todo], nthread=nthread, record="tail")
+    # one batch per scenario (a batch's simulations share it)
+    todo.sort(key=lambda t: t[2].scenario.name)
+    res = [r for _, group in itertools.groupby(todo, key=lambda t: t[2].scenario.name)
+           for r in sim.run_batch([c for _, _, c in group], nthread=nthread, record="tail")]
     with results.open("a") as fh:
         for (name, seed, cfg), r in zip(todo, res):
             s = r.summary
@@ -95,7 +100,8 @@ def run_missing(results: Path, label: str, config_path, pairs, conditions, seeds
                 "condition": name, "seed": seed, "status": s["status"],
                 "pattern": s["pattern"], "distance": s["distance"],
                 "ipd_mean": s.get("ipd_mean"), "ipd_std": s.get("ipd_std"),
-                "undulation_mean": s.get("undulation_mean"), "key": cfg.key()}) + "\n")
+                "undulation_mean": s.get("undulation_mean"),
+                "segment_length_std": s.get("segment_length_std"), "key": cfg.key()}) + "\n")
     return len(todo)
 
 

@@ -347,6 +347,10 @@ class Physics:
     link_yaw_scale: segments model: multiplies the inter-segment yaw spring and damper
         (the rotational drives' share of the bending stiffness between neighbouring
         segments; the active links' lever arm, in the muscles, is not scaled).
+    link_slide_scale: segments model: multiplies the inter-segment axial (slide) spring
+        and damper of the passive links (the back/belly links of category 4; the muscles'
+        own axial spring is not scaled), so it sets the muscles' share of the axial
+        stiffness, which a rigid octahedron has no intra-segment compliance to soften.
     leg_rot_scale: segments and mass_points models: multiplies the stiffness and damping
         of the knees' and feet's passive rotations (the table's 8500 and 7000/40; the
         servoed hip yaw and knee roll keep hip_scale / knee_scale).
@@ -383,6 +387,7 @@ class Physics:
     trunk_rot_scale: float = 0.3
     link_yaw_scale: float | None = None        # the body model's (MODEL_PHYSICS)
     leg_rot_scale: float | None = None        # the body model's (MODEL_PHYSICS)
+    link_slide_scale: float = 1.0
 
     def __post_init__(self):
         _set(self, "timestep", _num("physics.timestep", self.timestep, 1e-5, 0.1, lo_open=True))
@@ -413,6 +418,8 @@ class Physics:
                                            0, 100))
         self._opt("link_yaw_scale", 0, 100)
         self._opt("leg_rot_scale", 0, 100)
+        _set(self, "link_slide_scale", _num("physics.link_slide_scale", self.link_slide_scale,
+                                            0, 100, lo_open=True))
         _set(self, "muscle_force", _num("physics.muscle_force", self.muscle_force, 0, 1e7))
         _set(self, "foot_force_max", _num("physics.foot_force_max", self.foot_force_max, 0,
                                           1e7))
@@ -510,7 +517,8 @@ _SECTIONS = {"body": Body, "controller": Controller, "scenario": Scenario, "sim"
 # value that keeps the old behaviour. body.model was "rigid" before the segments body
 # became the default, so a rigid run keeps its key and a segments run names its model
 ADDED_LATER = {"physics": {"pole_timeconst": 0.03, "pole_dampratio": 1.0,
-                           "link_yaw_scale": 1.0, "leg_rot_scale": 1.0},
+                           "link_yaw_scale": 1.0, "leg_rot_scale": 1.0,
+                           "link_slide_scale": 1.0},
                "body": {"model": "rigid", "category4": "paper", "link_rotation": "series",
                         "foot_sensor": "contact"},
                "controller": {"hold_force": False}}

@@ -122,7 +122,7 @@ def _six_way_joints(b, k: int, anchor, body, phys) -> None:
     springs = table.inter_segment(body)
     limits = _limits(body)
     for kind, jtype, axis, col in SIX_WAY:
-        scale = phys.link_yaw_scale if kind == "yaw" else 1.0
+        scale = {"yaw": phys.link_yaw_scale, "slide": phys.link_slide_scale}.get(kind, 1.0)
         _joint(b, k, kind, jtype, axis, scale * float(springs.joint_k[col]),
                scale * float(springs.joint_d[col]), anchor, phys, limits)
 
