@@ -200,8 +200,8 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
             f"trials, or the first few (`pruned_after` in `trials.csv`, with the partial "
             f"score), and was stopped there)" if pruned else "")
          + (f" ({failed} cut off by an interruption; each was requeued with its parameters "
-            f"as a new trial" + (f", {waiting} of which wait to run first when the study "
-                                 f"goes on" if waiting else "") + ")" if failed else ""),
+            f"as a new trial" + (f", {waiting} of which wait{'s' if waiting == 1 else ''} "
+                                 f"to run first when the study goes on" if waiting else "") + ")" if failed else ""),
          f"- wall time: {wall:.0f} s ({wall / 60:.1f} min) over {len(sessions)} "
          f"invocation(s)"]
     if cmds:
