@@ -13,6 +13,9 @@ to move, whatever the calibration finds among the others.
         docs/reproduction-findings-pgs-trial16/store.db \\
         calibration/probes/switch-hold-force.db calibration/probes/switch-category4-code.db \\
         calibration/probes/findings-pgs-trial16-hold.db \\
+        calibration/probes/findings-pgs-12to9-exp1.db \\
+        calibration/probes/findings-pgs-trial16-slide0.6.db \\
+        docs/reproduction-segments/store.db calibration/probes/mass-points-grid.db \\
         > calibration/probes/findings_matrix.md
 
 Cells: Y holds pooled over the store's trials, y holds on at least one single trial only,
