@@ -172,6 +172,14 @@ def _scored_on(targets) -> str:
             + "; ".join(f"{p}: {PERTURBATIONS[p][0]}" for p in pert) + ")")
 
 
+def _still_waiting(waiting: int) -> str:
+    """The report's clause on requeued trials not yet run again."""
+    if not waiting:
+        return ""
+    return (f", {waiting} of which wait{'s' if waiting == 1 else ''} to run first when "
+            f"the study goes on")
+
+
 def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
     from optuna.trial import TrialState
     space = study.user_attrs["space"]
@@ -200,8 +208,7 @@ def write_report(study, path: Path, *, study_path: Path | None, imp) -> Path:
             f"trials, or the first few (`pruned_after` in `trials.csv`, with the partial "
             f"score), and was stopped there)" if pruned else "")
          + (f" ({failed} cut off by an interruption; each was requeued with its parameters "
-            f"as a new trial" + (f", {waiting} of which wait{'s' if waiting == 1 else ''} "
-                                 f"to run first when the study goes on" if waiting else "") + ")" if failed else ""),
+            f"as a new trial{_still_waiting(waiting)})" if failed else ""),
          f"- wall time: {wall:.0f} s ({wall / 60:.1f} min) over {len(sessions)} "
          f"invocation(s)"]
     if cmds:
