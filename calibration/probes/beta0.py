@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from probe_common import cli, rows_by_label, run_missing, seed_range
+from probe_common import cli, rows_by_label, run_chosen, short_pattern
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "beta0.jsonl"
@@ -45,14 +45,7 @@ CONDITIONS = [(f"{v}_b0_L{leg}", v, 0.0, leg) for v in ("A", "A+C") for leg in L
 
 
 def cmd_run(args) -> None:
-    conditions = [c for c in CONDITIONS if not args.conditions or c[0] in args.conditions]
-    run_missing(RESULTS, args.label, args.config, args.set, conditions,
-                seed_range(args.seeds), args.duration, args.nthread)
-
-
-def _short(p: str) -> str:
-    return {"not_converged": "nc", "direct_low": "dirL", "direct_high": "dirH",
-            "retrograde_low": "retL", "retrograde_high": "retH"}.get(p, p)
+    run_chosen(RESULTS, CONDITIONS, args)
 
 
 def cmd_table(args) -> None:
@@ -70,7 +63,7 @@ def cmd_table(args) -> None:
             if not rs:
                 cells.append("")
                 continue
-            pats = Counter(_short(r["pattern"] or r["status"]) for r in rs)
+            pats = Counter(short_pattern(r["pattern"] or r["status"]) for r in rs)
             std = np.mean([r["ipd_std"] for r in rs if r["ipd_std"] is not None])
             if not n.endswith("L6.5") and any(k != "nc" for k in pats):
                 conv += 1           # the report's rule: a condition's pattern is its most

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from probe_common import cli, rows_by_label, run_missing, seed_range
+from probe_common import cli, rows_by_label, run_chosen
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "direct_band.jsonl"
@@ -43,9 +43,7 @@ CONDITIONS = [
 
 
 def cmd_run(args) -> None:
-    conditions = [c for c in CONDITIONS if not args.conditions or c[0] in args.conditions]
-    run_missing(RESULTS, args.label, args.config, args.set, conditions,
-                seed_range(args.seeds), args.duration, args.nthread)
+    run_chosen(RESULTS, CONDITIONS, args)
 
 
 def _short(p: str) -> str:

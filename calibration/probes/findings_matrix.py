@@ -24,22 +24,18 @@ Cells: Y holds pooled over the store's trials, y holds on at least one single tr
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
-from seed_spread import EXPERIMENTS, _complete, judged
+from probe_common import stores_main
+from seed_spread import judged, load
 
-from centipede.calibrate.objective import Views
-from centipede.sweep import data
 from centipede.sweep.report import FINDINGS
 
 
 def verdicts(store: Path) -> tuple[dict[str, str], int]:
     """finding -> cell (Y, y, . or blank) and the store's number of trials."""
-    with data.reading(store) as st:
-        have = [e for e in EXPERIMENTS if e in st.experiments() and _complete(st, e)]
-        views = Views({e: data.load_dataset(st, e) for e in have})
+    views, _ = load(store)
     pooled = judged(views, None)
     single = [judged(views, (k,)) for k in range(views.trials)] if views.trials > 1 else []
     cells = {}
@@ -78,15 +74,7 @@ def matrix(stores: list[Path]) -> str:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("stores", nargs="+", type=Path, help="reproduction store.db files")
-    a = p.parse_args(argv)
-    for s in a.stores:
-        if not s.exists():
-            print(f"error: store: {s} does not exist", file=sys.stderr)
-            return 2
-    print(matrix(a.stores))
-    return 0
+    return stores_main(__doc__, matrix, argv)
 
 
 if __name__ == "__main__":

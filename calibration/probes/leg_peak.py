@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from probe_common import cli, rows_by_label, run_missing, seed_range
+from probe_common import cli, rows_by_label, run_chosen
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "leg_peak.jsonl"
@@ -44,8 +44,7 @@ CONDITIONS = [(f"{v}_b{b}_L{leg}", v, b, leg) for v in VARIANTS for b in BETAS f
 
 
 def cmd_run(args) -> None:
-    run_missing(RESULTS, args.label, args.config, args.set, CONDITIONS,
-                seed_range(args.seeds), args.duration, args.nthread)
+    run_chosen(RESULTS, CONDITIONS, args)
 
 
 def summarise(rows) -> dict:

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from probe_common import cli, rows_by_label, run_missing, seed_range
+from probe_common import cli, rows_by_label, run_chosen, short_pattern
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "link_slide.jsonl"
@@ -64,15 +64,7 @@ CONDITIONS = [
 
 
 def cmd_run(args) -> None:
-    conditions = [c for c in CONDITIONS if not args.conditions or c[0] in args.conditions]
-    run_missing(RESULTS, args.label, args.config, args.set, conditions,
-                seed_range(args.seeds), args.duration, args.nthread)
-
-
-def _short(p: str) -> str:
-    return {"not_converged": "nc", "in_phase": "inph", "peristaltic": "peri",
-            "direct_low": "dirL", "direct_high": "dirH", "retrograde_low": "retL",
-            "retrograde_high": "retH"}.get(p, p)
+    run_chosen(RESULTS, CONDITIONS, args)
 
 
 def cmd_table(args) -> None:
@@ -90,7 +82,7 @@ def cmd_table(args) -> None:
             if not rs:
                 cells.append("")
                 continue
-            pats = Counter(_short(r["pattern"] or r["status"]) for r in rs)
+            pats = Counter(short_pattern(r["pattern"] or r["status"]) for r in rs)
             sl = [r["segment_length_std"] for r in rs if r.get("segment_length_std") is not None
                   and r["status"] == "ok"]
             dist = [r["distance"] for r in rs if r["distance"] is not None]

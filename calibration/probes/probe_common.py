@@ -8,6 +8,7 @@ import argparse
 import contextlib
 import itertools
 import json
+import sys
 from collections import defaultdict
 from pathlib import Path
 
@@ -103,6 +104,39 @@ def run_missing(results: Path, label: str, config_path, pairs, conditions, seeds
                 "undulation_mean": s.get("undulation_mean"),
                 "segment_length_std": s.get("segment_length_std"), "key": cfg.key()}) + "\n")
     return len(todo)
+
+
+def run_chosen(results: Path, conditions, args) -> int:
+    """``run_missing`` for the ``run`` command's arguments, on the conditions it names
+    (``--conditions``; all of them when not given or not offered)."""
+    chosen = getattr(args, "conditions", None)
+    conditions = [c for c in conditions if not chosen or c[0] in chosen]
+    return run_missing(results, args.label, args.config, args.set, conditions,
+                       seed_range(args.seeds), args.duration, args.nthread)
+
+
+SHORT_PATTERNS = {"not_converged": "nc", "in_phase": "inph", "peristaltic": "peri",
+                  "direct_low": "dirL", "direct_high": "dirH", "retrograde_low": "retL",
+                  "retrograde_high": "retH"}
+
+
+def short_pattern(p: str) -> str:
+    """A pattern's short name for a table cell (a status such as "unstable" passes)."""
+    return SHORT_PATTERNS.get(p, p)
+
+
+def stores_main(doc: str, render, argv=None) -> int:
+    """The command line of a probe that reads reproduction stores: ``STORE...``, each
+    checked to exist (one error line, exit 2), then ``render(stores)`` printed."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("stores", nargs="+", type=Path, help="reproduction store.db files")
+    a = p.parse_args(argv)
+    for s in a.stores:
+        if not s.exists():
+            print(f"error: store: {s} does not exist", file=sys.stderr)
+            return 2
+    print(render(a.stores))
+    return 0
 
 
 def rows_by_label(results: Path) -> tuple[list[str], dict[str, list[dict]]]:

@@ -21,10 +21,11 @@ luck (docs/body-models.md, "A calibration against the findings").
 
 from __future__ import annotations
 
-import argparse
 import itertools
 import sys
 from pathlib import Path
+
+from probe_common import stores_main
 
 from centipede.calibrate.objective import Views, _judge
 from centipede.sweep import data
@@ -45,11 +46,16 @@ def _held(views: Views, trials) -> set[str]:
     return {fid for fid, ok in judged(views, trials).items() if ok is True}
 
 
-def spread(store: Path) -> str:
+def load(store: Path) -> tuple[Views, list[str]]:
+    """The store's finished experiments as the objective's views, and their names."""
     with data.reading(store) as st:
         have = [e for e in EXPERIMENTS if e in st.experiments()
                 and _complete(st, e)]
-        views = Views({e: data.load_dataset(st, e) for e in have})
+        return Views({e: data.load_dataset(st, e) for e in have}), have
+
+
+def spread(store: Path) -> str:
+    views, have = load(store)
     n = views.trials
     verdicts = judged(views, None)
     pooled = {fid for fid, ok in verdicts.items() if ok is True}
@@ -82,15 +88,7 @@ def _order(fid: str):
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("stores", nargs="+", type=Path, help="reproduction store.db files")
-    a = p.parse_args(argv)
-    for s in a.stores:
-        if not s.exists():
-            print(f"error: store: {s} does not exist", file=sys.stderr)
-            return 2
-    print("\n\n".join(spread(s) for s in a.stores))
-    return 0
+    return stores_main(__doc__, lambda stores: "\n\n".join(spread(s) for s in stores), argv)
 
 
 if __name__ == "__main__":

@@ -411,15 +411,14 @@ class Physics:
                                           0, 100, lo_open=True))
         _set(self, "leg_armature", _num("physics.leg_armature", self.leg_armature, 0, 100))
         _set(self, "trunk_armature", _num("physics.trunk_armature", self.trunk_armature, 0, 100))
-        for name in ("hip_scale", "knee_scale", "slide_scale", "pitch_scale"):
+        for name in ("hip_scale", "knee_scale", "slide_scale", "pitch_scale",
+                     "link_slide_scale"):
             self._opt(name, 0, 100, lo_open=True)
         self._opt("damping_time", 0, 1)
         _set(self, "trunk_rot_scale", _num("physics.trunk_rot_scale", self.trunk_rot_scale,
                                            0, 100))
         self._opt("link_yaw_scale", 0, 100)
         self._opt("leg_rot_scale", 0, 100)
-        _set(self, "link_slide_scale", _num("physics.link_slide_scale", self.link_slide_scale,
-                                            0, 100, lo_open=True))
         _set(self, "muscle_force", _num("physics.muscle_force", self.muscle_force, 0, 1e7))
         _set(self, "foot_force_max", _num("physics.foot_force_max", self.foot_force_max, 0,
                                           1e7))
