@@ -362,6 +362,12 @@ def test_interrupted_study_resumes_with_the_same_proposals(tmp_path, monkeypatch
     assert a.best_score == b.best_score
     text = write_report(sb, tmp_path / "done.md", study_path=None, imp=None).read_text()
     assert "1 cut off by an interruption" in text and "wait" not in text
+    # asking again for the trials it has only rewrites the outputs: no new session
+    n = len(sb.user_attrs["sessions"])
+    study.calibrate(space=sp, targets=tg, trials=6, study=tmp_path / "b.db", progress=False,
+                    command="centipede calibrate --trials 6")
+    again = study.load(tmp_path / "b.db").user_attrs["sessions"]
+    assert len(again) == n and all(s["command"] is None for s in again)
 
 
 # --- the CLI: bad input, missing optuna, a real study killed and resumed --------------

@@ -63,7 +63,8 @@ def spread(store: Path) -> str:
     of = f"{len(FINDINGS)}" if told == len(FINDINGS) else f"the {told} it can tell"
     if len(have) < len(EXPERIMENTS):
         of += f" ({', '.join(have) or 'no'} grid only)"
-    lines = [f"## {store}", f"trials pooled (0-{n - 1}): {len(pooled)} of {of}"]
+    which = f"trials pooled (0-{n - 1})" if n > 1 else "one trial (0)"
+    lines = [f"## {store}", f"{which}: {len(pooled)} of {of}"]
     for k in (1, 2):
         if k >= n:
             break

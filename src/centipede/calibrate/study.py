@@ -355,6 +355,7 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
         sessions = list(study_obj.user_attrs.get("sessions", []))
         me = len(sessions)
         done = len(_finished(study_obj))
+        work = done < trials       # else only the outputs are rewritten: not a session
         bar = _bar(trials, min(done, trials), progress)
         best = _best(study_obj)
         if best is not None:
@@ -408,8 +409,9 @@ def calibrate(*, space: Space, targets: Targets, trials: int, study: str | Path,
                     note(run_here)
             finally:
                 bar.close()
-                with contextlib.suppress(Exception):     # wall time of a cut-off trial too
-                    note(run_here)
+                if work:
+                    with contextlib.suppress(Exception):  # wall time of a cut-off trial too
+                        note(run_here)
         with contextlib.suppress(Exception):
             computed = _runs_computed(path, t0)
         res_out = None
