@@ -28,34 +28,13 @@ import mujoco
 import numpy as np
 
 from centipede import model, sim
-from centipede.config import from_dict, load_toml
+from centipede.calibrate.space import flatten, nest
+from centipede.config import from_dict
+from probe_common import base, seed_range
 
 CONDITIONS = [(v, b, L) for b, L in ((0.0, 1.5), (0.0, 2.5), (0.4, 2.5), (0.0, 6.5),
                                      (2.0, 2.5)) for v in ("A", "C", "A+C")]
 SKIP_S = 10.0
-
-
-def _overrides(pairs):
-    out: dict = {}
-    for p in pairs:
-        key, _, val = p.partition("=")
-        table, _, field = key.rpartition(".")
-        try:
-            val = json.loads(val)
-        except ValueError:
-            pass
-        d = out
-        for part in table.split("."):
-            d = d.setdefault(part, {})
-        d[field] = val
-    return out
-
-
-def _merge(a: dict, b: dict) -> dict:
-    out = dict(a)
-    for k, v in b.items():
-        out[k] = _merge(out.get(k, {}), v) if isinstance(v, dict) else v
-    return out
 
 
 def measure(cfg) -> dict:
@@ -92,18 +71,17 @@ def main() -> None:
     ap.add_argument("--seeds", default="0-1")
     ap.add_argument("--out")
     a = ap.parse_args()
-    lo, _, hi = a.seeds.partition("-")
-    seeds = range(int(lo), int(hi or lo) + 1)
-    base = load_toml(a.config) if a.config else {}
-    base = _merge(base, _overrides(a.sets))
+    seeds = seed_range(a.seeds)
+    tables = base(a.config, a.sets)
     rows = []
     print("| variant | β | legs | seed | pattern | distance | trunk on the floor (share of "
           "frames) | trunk contacts | feet on the floor | trunk height |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for v, b, L in CONDITIONS:
         for seed in seeds:
-            cfg = from_dict(_merge(base, {"controller": {"variant": v, "beta": b},
-                                          "body": {"leg_length": L}, "sim": {"seed": seed}}))
+            cfg = from_dict(nest({**flatten(tables), "controller.variant": v,
+                                  "controller.beta": b, "body.leg_length": L,
+                                  "sim.seed": seed}))
             r = {"variant": v, "beta": b, "legs": L, "seed": seed, **measure(cfg)}
             rows.append(r)
             print(f"| {v} | {b:g} | {L:g} | {seed} | {r['pattern']} | {r['distance']:.1f} | "
