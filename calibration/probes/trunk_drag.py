@@ -27,10 +27,8 @@ import json
 import mujoco
 import numpy as np
 
-from centipede import model, sim
-from centipede.calibrate.space import flatten, nest
-from centipede.config import from_dict
-from probe_common import base, seed_range
+from centipede import config, names, sim
+from probe_common import base, compiled, seed_range
 
 CONDITIONS = [(v, b, L) for b, L in ((0.0, 1.5), (0.0, 2.5), (0.4, 2.5), (0.0, 6.5),
                                      (2.0, 2.5)) for v in ("A", "C", "A+C")]
@@ -39,28 +37,26 @@ SKIP_S = 10.0
 
 def measure(cfg) -> dict:
     res = sim.run(cfg, frame_rate=1.0 / cfg.sim.control_dt)
-    m, _ = model.build(cfg)
+    m, lay = compiled(cfg)                   # the model the run stepped
     d = mujoco.MjData(m)
-    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
-    foot = np.array(["foot" in (m.geom(i).name or "") for i in range(m.ngeom)])
-    seg_bodies = [i for i in range(m.nbody) if m.body(i).name.startswith("seg")
-                  and m.body(i).name[3:].isdigit()]
+    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, names.FLOOR)
+    foot = np.zeros(m.ngeom, dtype=bool)
+    foot[lay.foot_geom.ravel()] = True
     skip = int(SKIP_S / cfg.sim.control_dt)
-    touched, n_trunk, n_feet, height = [], [], [], []
+    n_trunk, n_feet, height = [], [], []
     for q in res.frames["qpos"][skip:]:
         d.qpos[:] = q
         mujoco.mj_forward(m, d)
         c = d.contact[:d.ncon]
         other = np.where(c.geom1 == floor, c.geom2, np.where(c.geom2 == floor, c.geom1, -1))
         other = other[(other >= 0) & (c.dist <= 0)]
-        trunk = int((~foot[other]).sum())
-        touched.append(trunk > 0)
-        n_trunk.append(trunk)
+        n_trunk.append(int((~foot[other]).sum()))
         n_feet.append(len(set(other[foot[other]].tolist())))
-        height.append(float(d.xpos[seg_bodies, 2].mean()))
+        height.append(float(d.xpos[lay.segment_body, 2].mean()))
     s = res.summary
     return {"pattern": s.get("pattern"), "distance": s.get("distance"),
-            "trunk_touch_share": float(np.mean(touched)), "trunk_contacts": float(np.mean(n_trunk)),
+            "trunk_touch_share": float(np.mean(np.array(n_trunk) > 0)),
+            "trunk_contacts": float(np.mean(n_trunk)),
             "feet_on_floor": float(np.mean(n_feet)), "trunk_height": float(np.mean(height))}
 
 
@@ -79,9 +75,7 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|---|")
     for v, b, L in CONDITIONS:
         for seed in seeds:
-            cfg = from_dict(nest({**flatten(tables), "controller.variant": v,
-                                  "controller.beta": b, "body.leg_length": L,
-                                  "sim.seed": seed}))
+            cfg = config.resolve(tables, variant=v, beta=b, leg_length=L, seed=seed)
             r = {"variant": v, "beta": b, "legs": L, "seed": seed, **measure(cfg)}
             rows.append(r)
             print(f"| {v} | {b:g} | {L:g} | {seed} | {r['pattern']} | {r['distance']:.1f} | "
