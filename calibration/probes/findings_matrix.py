@@ -11,6 +11,7 @@ to move, whatever the calibration finds among the others.
         docs/reproduction-rigid/store.db docs/reproduction-foot-pressure/store.db \\
         docs/reproduction-findings-pgs-trial12/store.db \\
         docs/reproduction-findings-pgs-trial16/store.db \\
+        docs/reproduction-findings2-pgs-trial17/store.db \\
         calibration/probes/switch-hold-force.db calibration/probes/switch-category4-code.db \\
         calibration/probes/findings-pgs-trial16-hold.db \\
         calibration/probes/findings-pgs-12to9-exp1.db \\

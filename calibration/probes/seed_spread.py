@@ -11,11 +11,13 @@ that flip between them. Nothing is simulated; seconds per store.
         docs/reproduction-pgs/store.db docs/reproduction-pgs-trial1/store.db \\
         docs/reproduction-rigid/store.db docs/reproduction-foot-pressure/store.db \\
         docs/reproduction-findings-pgs-trial12/store.db \\
-        docs/reproduction-findings-pgs-trial16/store.db > calibration/probes/seed_spread.txt
+        docs/reproduction-findings-pgs-trial16/store.db \\
+        docs/reproduction-findings2-pgs-trial17/store.db > calibration/probes/seed_spread.txt
 
 Output: seed_spread.txt. The bodies the findings study did not pick hold about as many
 findings on seed 0 as on seeds 1 and 2 (the default 11, 11, 12); the study's two best
-hold 16-17 on seed 0 and 10-11 on seed 1: a study scored on seed 0 alone selects seed 0's
+hold 16-17 on seed 0 and 10-11 on seed 1, and the two-trial study's trial 17 17 on
+seed 0, 12 on seed 1: a study scored on seed 0 alone selects seed 0's
 luck (docs/body-models.md, "A calibration against the findings").
 """
 
