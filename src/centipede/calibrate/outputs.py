@@ -78,14 +78,18 @@ def write_trials(study, path: Path) -> Path:
     return path
 
 
+def setting(study, trial) -> dict:
+    """A trial's setting as a nested config: the space's fixed overrides and the trial's
+    parameters (what its runs simulated)."""
+    return nest({**study.user_attrs["space"]["fixed"], **trial.params})
+
+
 def write_best(study, path: Path, *, study_path: Path | None = None) -> Path | None:
     """The best setting as a config file (fixed overrides + best parameters)."""
     import tomli_w
     best = _best(_complete(study))
     if best is None:
         return None
-    space = study.user_attrs["space"]
-    flat = {**space["fixed"], **best.params}
     head = ["# The best setting of a centipede calibrate study: use it with",
             "#   centipede run --config best.toml",
             f"# study: {study_path.name if study_path else ''}, trial {best.number}, "
@@ -93,7 +97,7 @@ def write_best(study, path: Path, *, study_path: Path | None = None) -> Path | N
             f"(holds {best.user_attrs.get('result', {}).get('holds', float('nan')):.2f}, "
             f"robust {best.user_attrs.get('result', {}).get('robust', float('nan')):.2f})",
             "# Parameters not listed keep their defaults.", ""]
-    path.write_text("\n".join(head) + tomli_w.dumps(nest(flat)))
+    path.write_text("\n".join(head) + tomli_w.dumps(setting(study, best)))
     return path
 
 
