@@ -5,7 +5,8 @@ MuJoCo: the figures to record when the physics engine's version changes.
 
 Each condition prints how many of the seeds show the accepted pattern, the pattern counts
 and the mean distance; also the perturbed physics (solver iterations x2 with tolerance /10;
-the physics timestep halved) with --perturb.
+the physics timestep halved) with --perturb. Each condition, once counted, is also
+reported on stderr with the time so far.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from collections import Counter
 
 import mujoco
@@ -60,8 +62,10 @@ def _perturbed(base: dict, name: str) -> dict:
     return {**base, "physics": phys}
 
 
-def count(base: dict, seeds: int, conditions=CONDITIONS, nthread: int = 2) -> list[dict]:
+def count(base: dict, seeds: int, conditions=CONDITIONS, nthread: int = 2,
+          label: str = "nominal") -> list[dict]:
     rows = []
+    t0 = time.perf_counter()
     for name, over, ok in conditions:
         cfgs = [resolve(base, seed=s, **over) for s in range(seeds)]
         runs = [r.summary for r in sim.run_batch(cfgs, nthread=nthread, record="tail")]
@@ -71,6 +75,10 @@ def count(base: dict, seeds: int, conditions=CONDITIONS, nthread: int = 2) -> li
                      # unstable runs have no distance: 0, as the scorecard counts them
                      "distance": round(float(np.mean([s["distance"] or 0.0
                                                       for s in runs])), 1)})
+        # progress on stderr (stdout stays the report or the JSON): a long run shows
+        # where it is
+        print(f"[{label}] {name}: {rows[-1]['hits']}/{seeds} "
+              f"({time.perf_counter() - t0:.0f} s)", file=sys.stderr, flush=True)
     return rows
 
 
@@ -88,7 +96,7 @@ def main(argv=None) -> int:
     out = {"mujoco": mujoco.__version__, "seeds": a.seeds, "results": {}}
     for pert in (PERTURBATIONS if a.perturb else ["nominal"]):
         out["results"][pert] = count(_perturbed(base, pert), a.seeds, SETS[a.set],
-                                     a.nthread)
+                                     a.nthread, pert)
     if a.json:
         print(json.dumps(out, indent=1))
         return 0
