@@ -53,8 +53,9 @@ def add_config_flags(p: argparse.ArgumentParser, *, run_flags: bool = True) -> N
                         "config.toml is one); flags override it")
     g.add_argument("--scenario", choices=("walk", "climb"),
                    help="environment: flat plane (walk, default) or square pole (climb; "
-                        "with the default calibration the creature falls off a steep pole, "
-                        "--config configs/climbing.toml holds on: see docs/climbing.md)")
+                        "the default body holds on with short legs, as Exp. 3's 1.5, and "
+                        "falls off with legs of 2.5 or more, the default 3 included: see "
+                        "docs/climbing.md)")
     g.add_argument("--incline", type=str, metavar="DEG",
                    help="climb only: pole angle above the horizontal, 0-93 (default 90); "
                         "an error with walk")
