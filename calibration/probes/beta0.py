@@ -21,6 +21,17 @@ one of 1-4.5.
         --config calibration/findings-pgs-trial16.toml --set physics.link_yaw_scale=0.35
     python calibration/probes/beta0.py table
 
+The controller's own constants go the same way (trial 17 of the two-trial findings
+study, seeds 0-9 for sigma_a 4.5, 6.75 and 13.5, seeds 0-2 for the others):
+
+    nice python calibration/probes/beta0.py run --label trial17+sigma_a6.75 \
+        --config calibration/findings2-pgs-trial17.toml --set controller.sigma_a=6.75 \
+        --seeds 0-9
+
+and the mass-point body with trial 17's legs (`--label mass_points+trial17 --config
+calibration/mass-points-trial17.toml`); docs/body-models.md, "The controller's own
+constants".
+
 Output: one JSON line per run in beta0.jsonl (the fields of direct_band.jsonl); a
 (label, condition, seed) already stored with the same key is not run again. 24 runs a
 setting on seeds 0-2.

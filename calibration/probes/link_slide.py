@@ -28,6 +28,12 @@ plane A+C β 2.5 legs 1.5 (the switch's retrograde walk), A β 2 legs 3 (retrogr
         --config calibration/findings-pgs-trial16.toml --set physics.link_slide_scale=0.5
     python calibration/probes/link_slide.py table
 
+The same conditions for the controller's gamma on trial 17 of the two-trial findings
+study (`--label trial17+gamma0.01 --config calibration/findings2-pgs-trial17.toml --set
+controller.gamma=0.01`, and 0.0075) and for the mass-point body with trial 17's legs
+(`--label mass_points+trial17 --config calibration/mass-points-trial17.toml`);
+docs/body-models.md, "The controller's own constants".
+
 Output: one JSON line per run in link_slide.jsonl (probe_common.run_missing's fields);
 36 runs a setting.
 """
