@@ -27,18 +27,15 @@ minutes on the PGS body here).
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
-from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
 from beta0 import CONDITIONS
-from probe_common import base, seed_range
+from probe_common import cli, rows_by_label, run_missing, seed_range
 
-from centipede import config, measures, sim
+from centipede import measures
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "beta0_locking.jsonl"
@@ -59,48 +56,19 @@ def locking(ts: dict, last: int = LAST) -> dict:
 
 
 def cmd_run(args) -> None:
-    tables = base(args.config, args.set)
-    done = set()
-    if RESULTS.exists():
-        for line in RESULTS.read_text().splitlines():
-            r = json.loads(line)
-            done.add((r["label"], r["condition"], r["seed"], r["key"]))
-    todo = []
-    for name, variant, beta, leg in CONDITIONS:
-        for seed in seed_range(args.seeds):
-            cfg = config.resolve(tables, variant=variant, beta=beta, leg_length=leg,
-                                 seed=seed, duration=args.duration)
-            if (args.label, name, seed, cfg.key()) not in done:
-                todo.append((name, seed, cfg))
-    if not todo:
-        return
-    res = sim.run_batch([t[2] for t in todo], nthread=args.nthread, record="full")
-    with RESULTS.open("a") as f:
-        for (name, seed, cfg), r in zip(todo, res):
-            s = r.summary
-            row = {"label": args.label, "set": args.set, "config": args.config,
-                   "condition": name, "seed": seed, "status": s["status"],
-                   "pattern": s["pattern"], "ipd_std": s["ipd_std"], "key": cfg.key()}
-            if s["status"] == "ok":
-                row.update(locking(r.timeseries))
-            f.write(json.dumps(row) + "\n")
+    run_missing(RESULTS, args.label, args.config, args.set, CONDITIONS,
+                seed_range(args.seeds), args.duration, args.nthread, record="full",
+                extra=lambda r: locking(r.timeseries))
 
 
 def cmd_table(args) -> None:
-    rows = defaultdict(lambda: defaultdict(list))
-    labels = []
-    if RESULTS.exists():
-        for line in RESULTS.read_text().splitlines():
-            r = json.loads(line)
-            if r["label"] not in labels:
-                labels.append(r["label"])
-            rows[r["label"]][r["condition"]].append(r)
+    labels, rows = rows_by_label(RESULTS)
     print("| setting | condition | runs | converged | lock (mean) | runs with every pair "
           "locked (lock_min > 0.9) | defects (mean) | IPD std (mean) |")
     print("|---|---|---|---|---|---|---|---|")
     for lab in labels:
         for name, *_ in CONDITIONS:
-            rs = [r for r in rows[lab].get(name, []) if r["status"] == "ok"]
+            rs = [r for r in rows[lab] if r["condition"] == name and r["status"] == "ok"]
             if not rs:
                 continue
             conv = sum(r["pattern"] != "not_converged" for r in rs)
@@ -112,19 +80,7 @@ def cmd_table(args) -> None:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="simulate the missing runs of one setting")
-    r.add_argument("--label", required=True, help="the setting's name in the table")
-    r.add_argument("--config", help="a config TOML under the overrides")
-    r.add_argument("--set", nargs="*", default=[], help="table.field=value overrides")
-    r.add_argument("--seeds", default="0-9", help="first-last")
-    r.add_argument("--duration", type=float, default=100.0)
-    r.add_argument("--nthread", type=int, default=2)
-    sub.add_parser("table", help="print the table (markdown)")
-    args = p.parse_args(argv)
-    (cmd_run if args.cmd == "run" else cmd_table)(args)
-    return 0
+    return cli(__doc__, cmd_run, cmd_table, seeds="0-9", argv=argv)
 
 
 if __name__ == "__main__":

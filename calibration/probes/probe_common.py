@@ -67,13 +67,16 @@ def runs_on(model, layout):
 
 
 def run_missing(results: Path, label: str, config_path, pairs, conditions, seeds,
-                duration: float = 100.0, nthread: int = 2) -> int:
+                duration: float = 100.0, nthread: int = 2, *, record: str = "tail",
+                extra=None) -> int:
     """Simulate the (condition, seed) runs of one setting that ``results`` (JSON lines)
     lacks and append one line per run: label, overrides, condition, seed, status,
     pattern, distance, IPD mean/std, undulation, segment-length std and the run's key.
     ``conditions``: (name, variant, beta, leg length[, dict of more resolve() keywords,
     e.g. ``{"scenario": "climb", "incline": 90.0}``]). A stored (label, condition, seed,
-    key) is not run again. Returns the number of runs simulated."""
+    key) is not run again. ``record``: what ``sim.run_batch`` keeps ("full" for every
+    step); ``extra(result)``: more fields for a run that ended ok, from its timeseries.
+    Returns the number of runs simulated."""
     tables = base(config_path, pairs)
     done = set()
     if results.exists():
@@ -92,17 +95,19 @@ def run_missing(results: Path, label: str, config_path, pairs, conditions, seeds
     # one batch per scenario (a batch's simulations share it)
     todo.sort(key=lambda t: t[2].scenario.name)
     res = [r for _, group in itertools.groupby(todo, key=lambda t: t[2].scenario.name)
-           for r in sim.run_batch([c for _, _, c in group], nthread=nthread, record="tail")]
+           for r in sim.run_batch([c for _, _, c in group], nthread=nthread, record=record)]
     with results.open("a") as fh:
         for (name, seed, cfg), r in zip(todo, res):
             s = r.summary
-            fh.write(json.dumps({
-                "label": label, "set": list(pairs), "config": config_path,
-                "condition": name, "seed": seed, "status": s["status"],
-                "pattern": s["pattern"], "distance": s["distance"],
-                "ipd_mean": s.get("ipd_mean"), "ipd_std": s.get("ipd_std"),
-                "undulation_mean": s.get("undulation_mean"),
-                "segment_length_std": s.get("segment_length_std"), "key": cfg.key()}) + "\n")
+            row = {"label": label, "set": list(pairs), "config": config_path,
+                   "condition": name, "seed": seed, "status": s["status"],
+                   "pattern": s["pattern"], "distance": s["distance"],
+                   "ipd_mean": s.get("ipd_mean"), "ipd_std": s.get("ipd_std"),
+                   "undulation_mean": s.get("undulation_mean"),
+                   "segment_length_std": s.get("segment_length_std"), "key": cfg.key()}
+            if extra is not None and s["status"] == "ok":
+                row.update(extra(r))
+            fh.write(json.dumps(row) + "\n")
     return len(todo)
 
 
