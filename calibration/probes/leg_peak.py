@@ -18,6 +18,11 @@ below 0.5). A physics lever's effect is measured here before it goes into a cali
         --config calibration/findings-pgs-trial12.toml --set physics.leg_rot_scale=0.08
     python calibration/probes/leg_peak.py table
 
+Trial 17 of the two-trial findings study and its controller's gamma at 0.0075 and 0.01
+(`--label trial17+gamma0.01 --config calibration/findings2-pgs-trial17.toml --set
+controller.gamma=0.01`) are stored too; docs/body-models.md, "The controller's own
+constants".
+
 Output: one JSON line per run in leg_peak.jsonl (the fields of direct_band.jsonl); a
 (label, condition, seed) already stored with the same key is not run again. 60 runs a
 seed: about a minute a seed of the PGS body here with 2 threads, two of the Newton body.
