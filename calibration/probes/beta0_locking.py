@@ -45,11 +45,8 @@ LAST = 1000          # steps (20 s) over which locking is measured
 def locking(ts: dict, last: int = LAST) -> dict:
     """lock, lock_min and defects (see the module's docstring) of one run's timeseries."""
     d = measures.ipd(ts["phase_left"], ts["phase_right"])[-last:]     # (T, N-1, 2)
-    z = np.exp(1j * d.reshape(d.shape[0], -1))                         # (T, 22)
-    mean_t = z.mean(axis=0)
-    r = np.abs(mean_t)
-    pair_mean = np.angle(mean_t)
-    body_mean = np.angle(np.exp(1j * pair_mean).mean())
+    pair_mean, r = measures.circular(d.reshape(d.shape[0], -1), axis=0)  # per pair (22)
+    body_mean, _ = measures.circular(pair_mean)
     off = np.abs(measures.wrap(pair_mean - body_mean))
     return {"lock": round(float(r.mean()), 3), "lock_min": round(float(r.min()), 3),
             "defects": int((off > np.pi / 2).sum())}
